@@ -1,0 +1,75 @@
+//! yawc runtime: the controller interface and `no_std` kernels; with `std`, interpreter and simulator.
+//!
+//! The core (everything not behind the `std` feature) never allocates and never panics: it is
+//! what generated controllers link against on an ECU.
+
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
+
+/// Wheel order of every `[f64; 4]` in this crate: front-left, front-right, rear-left, rear-right.
+pub const WHEELS: [&str; 4] = ["fl", "fr", "rl", "rr"];
+
+/// What the controller receives every control period, in SI units.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sensors {
+    /// Longitudinal velocity V_x (m/s).
+    pub vx: f64,
+    /// Lateral velocity V_y (m/s).
+    pub vy: f64,
+    /// Yaw rate γ (rad/s).
+    pub yaw_rate: f64,
+    /// Sideslip angle β (rad).
+    pub beta: f64,
+    /// Sideslip rate β̇ (rad/s).
+    pub beta_dot: f64,
+    /// Longitudinal acceleration (m/s²).
+    pub ax: f64,
+    /// Lateral acceleration (m/s²).
+    pub ay: f64,
+    /// Front-wheel steering angle δ_f (rad).
+    pub delta_f: f64,
+    /// Driver's speed demand (m/s).
+    pub vx_des: f64,
+    /// Vertical wheel loads F_z (N), order fl fr rl rr.
+    pub fz: [f64; 4],
+    /// Adhesion coefficient under each wheel. The simulator passes the true value: an ideal
+    /// estimator, as the paper assumes its observer to be.
+    pub mu: [f64; 4],
+    /// Wheel spin speeds ω (rad/s).
+    pub omega: [f64; 4],
+    /// Tyre slip angles α (rad).
+    pub alpha: [f64; 4],
+}
+
+/// What the controller returns: four wheel torques and the intermediates it computed.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Command {
+    /// Wheel torques (N·m), order fl fr rl rr; positive drives.
+    pub torque: [f64; 4],
+    /// Road adhesion estimate μ used this step.
+    pub mu: f64,
+    /// Desired yaw rate γ_des (rad/s), eq 6.
+    pub yaw_rate_des: f64,
+    /// Desired sideslip β_des (rad), eq 6.
+    pub sideslip_des: f64,
+    /// Correction coefficient K, eq 7.
+    pub correction: f64,
+    /// Traction force demand F_x,des (N).
+    pub fx_des: f64,
+    /// Yaw moment demand M_z,des (N·m).
+    pub mz_des: f64,
+    /// ‖B u − v‖ after allocation, in the units of v (N and N·m combined).
+    pub allocation_residual: f64,
+    /// Set when a non-finite input or intermediate forced the safe fallback (no yaw moment,
+    /// torques within bounds).
+    pub fallback: bool,
+}
+
+/// A stability controller: called once per control period.
+pub trait Controller {
+    /// Forget all internal state (integrators, filters, previous torques).
+    fn reset(&mut self);
+    /// One control period of length `dt` (s). Never panics, never allocates, always returns
+    /// finite torques.
+    fn step(&mut self, sensors: &Sensors, dt: f64) -> Command;
+}

@@ -1,0 +1,9 @@
+//! One module per subcommand; each turns parsed arguments into library calls and an exit code.
+
+pub mod build;
+pub mod check;
+pub mod eval;
+pub mod fmt;
+pub mod report;
+pub mod scenarios;
+pub mod sim;

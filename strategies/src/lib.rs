@@ -1,0 +1,1 @@
+//! The strategies of `strategies/*.yaw`, compiled into Rust controllers by `build.rs`.
