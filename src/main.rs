@@ -10,7 +10,11 @@ use clap::{Parser, Subcommand};
 mod cmd;
 
 #[derive(Parser)]
-#[command(name = "yawc", version, about = "Vehicle stability-control strategies as text: check, simulate, compile")]
+#[command(
+    name = "yawc",
+    version,
+    about = "Vehicle stability-control strategies as text: check, simulate, compile"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

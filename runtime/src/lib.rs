@@ -73,3 +73,11 @@ pub trait Controller {
     /// finite torques.
     fn step(&mut self, sensors: &Sensors, dt: f64) -> Command;
 }
+
+pub mod allocation;
+pub mod kernels;
+
+#[cfg(feature = "std")]
+pub mod interp;
+#[cfg(feature = "std")]
+pub mod sim;

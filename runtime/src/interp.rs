@@ -1,0 +1,1 @@
+//! The IR interpreter: runs any checked strategy as a [`crate::Controller`]; defines the semantics.

@@ -1,0 +1,135 @@
+//! The 2-DOF reference model: steady-state yaw rate and sideslip of the linear bicycle (eqs 4–6).
+
+/// The bicycle-model parameters the reference needs, in SI units.
+///
+/// Cornering stiffnesses are per axle (both tyres) and taken **positive** (N/rad). With that
+/// convention the stability factor is `A = m (b K_r − a K_f) / (l² K_f K_r)`, positive for an
+/// understeering car. The paper prints eq 4's A as `m (a K_f − b K_r) / (l² K_f K_r)`, which is
+/// the same quantity only when the stiffnesses are taken negative (the SAE sign of lateral force
+/// against slip angle); its β' formula uses the positive convention. yawc uses positive
+/// stiffnesses throughout.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BicycleParams {
+    /// Mass m (kg).
+    pub mass: f64,
+    /// Centre of gravity to front axle a (m).
+    pub cg_to_front: f64,
+    /// Centre of gravity to rear axle b (m).
+    pub cg_to_rear: f64,
+    /// Front axle cornering stiffness K_f (N/rad, positive).
+    pub cornering_stiffness_front: f64,
+    /// Rear axle cornering stiffness K_r (N/rad, positive).
+    pub cornering_stiffness_rear: f64,
+}
+
+impl BicycleParams {
+    /// Wheelbase l = a + b (m).
+    pub fn wheelbase(&self) -> f64 {
+        self.cg_to_front + self.cg_to_rear
+    }
+
+    /// Stability factor A (s²/m²), eq 4 with positive stiffnesses; positive means understeer.
+    pub fn stability_factor(&self) -> f64 {
+        let l = self.wheelbase();
+        let (kf, kr) = (
+            self.cornering_stiffness_front,
+            self.cornering_stiffness_rear,
+        );
+        self.mass * (self.cg_to_rear * kr - self.cg_to_front * kf) / (l * l * kf * kr)
+    }
+
+    /// Unlimited steady-state yaw rate γ' and sideslip β' for speed `vx` and steer `delta_f`
+    /// (eq 4).
+    pub fn steady_state(&self, vx: f64, delta_f: f64) -> (f64, f64) {
+        let l = self.wheelbase();
+        let b = self.cg_to_rear;
+        let denominator = 1.0 + self.stability_factor() * vx * vx;
+        let yaw_rate = vx / l * delta_f / denominator;
+        let sideslip_shape =
+            1.0 - self.mass * self.cg_to_front * vx * vx / (l * b * self.cornering_stiffness_rear);
+        let sideslip = sideslip_shape * b / l * delta_f / denominator;
+        (yaw_rate, sideslip)
+    }
+}
+
+/// `sgn` as eq 6 uses it: −1, 0 or 1 (0 at 0 and for NaN, unlike `f64::signum`).
+pub fn sgn(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Eq 6: `min(|value|, limit) · sgn(delta_f)`. A NaN limit is treated as no limit is not: it
+/// yields NaN, so that the caller's non-finite check catches it; an infinite limit means none.
+pub fn limited(value: f64, limit: f64, delta_f: f64) -> f64 {
+    let magnitude = libm::fabs(value);
+    let bounded = if limit < magnitude { limit } else { magnitude };
+    let bounded = if limit.is_nan() { f64::NAN } else { bounded };
+    bounded * sgn(delta_f)
+}
+
+/// The paper's μ-dependent limits (eq 5): `γ_lim = 0.85 μ g / vx`, `β_lim = atan(0.02 μ g)`.
+/// Used by the simulator to grade every strategy against the same μ-limited reference.
+pub fn paper_limits(mu: f64, vx: f64) -> (f64, f64) {
+    const G: f64 = 9.81;
+    let yaw_rate_limit = if vx > 0.0 {
+        0.85 * mu * G / vx
+    } else {
+        f64::INFINITY
+    };
+    (yaw_rate_limit, libm::atan(0.02 * mu * G))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper_car() -> BicycleParams {
+        BicycleParams {
+            mass: 1411.0,
+            cg_to_front: 1.04,
+            cg_to_rear: 1.56,
+            cornering_stiffness_front: 110_000.0,
+            cornering_stiffness_rear: 95_000.0,
+        }
+    }
+
+    #[test]
+    fn paper_car_understeers() {
+        // Front load share b/l = 0.6 with similar axle stiffnesses: understeer, A > 0.
+        let a = paper_car().stability_factor();
+        let expected = 1411.0 * (1.56 * 95e3 - 1.04 * 110e3) / (2.6 * 2.6 * 110e3 * 95e3);
+        assert!((a - expected).abs() < 1e-12 && a > 0.0);
+    }
+
+    #[test]
+    fn low_speed_yaw_rate_is_kinematic() {
+        // At 1 m/s the stability term is negligible: γ' ≈ vx δ / l, β' ≈ b δ / l.
+        let (r, beta) = paper_car().steady_state(1.0, 0.05);
+        assert!((r - 0.05 / 2.6).abs() < 1e-5);
+        assert!((beta - 1.56 / 2.6 * 0.05).abs() < 1e-4);
+    }
+
+    #[test]
+    fn paper_limits_at_60_kmh() {
+        // DESIGN.md: at 60 km/h, 0.375 rad/s and 8.4° at μ 0.75; 0.100 rad/s and 2.2° at μ 0.2.
+        let vx = 60.0 / 3.6;
+        let (r, b) = paper_limits(0.75, vx);
+        assert!((r - 0.375).abs() < 1e-3 && (b.to_degrees() - 8.4).abs() < 0.05);
+        let (r, b) = paper_limits(0.2, vx);
+        assert!((r - 0.100).abs() < 1e-3 && (b.to_degrees() - 2.25).abs() < 0.05);
+    }
+
+    #[test]
+    fn limit_keeps_steer_sign() {
+        assert_eq!(limited(0.5, 0.3, -0.1), -0.3);
+        assert_eq!(limited(-0.2, 0.3, 0.1), 0.2);
+        assert_eq!(limited(0.2, f64::INFINITY, 0.1), 0.2);
+        assert!(limited(0.2, f64::NAN, 0.1).is_nan());
+        assert_eq!(limited(0.2, 0.3, 0.0), 0.0);
+    }
+}
