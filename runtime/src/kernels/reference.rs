@@ -108,10 +108,10 @@ mod tests {
 
     #[test]
     fn low_speed_yaw_rate_is_kinematic() {
-        // At 1 m/s the stability term is negligible: γ' ≈ vx δ / l, β' ≈ b δ / l.
+        // At 1 m/s the stability term A vx² ≈ 7e-4 is negligible: γ' ≈ vx δ / l, β' ≈ b δ / l.
         let (r, beta) = paper_car().steady_state(1.0, 0.05);
-        assert!((r - 0.05 / 2.6).abs() < 1e-5);
-        assert!((beta - 1.56 / 2.6 * 0.05).abs() < 1e-4);
+        assert!((r / (0.05 / 2.6) - 1.0).abs() < 1e-3);
+        assert!((beta / (1.56 / 2.6 * 0.05) - 1.0).abs() < 1e-3);
     }
 
     #[test]
