@@ -111,7 +111,8 @@ mod tests {
         // At 1 m/s the stability term A vx² ≈ 7e-4 is negligible: γ' ≈ vx δ / l, β' ≈ b δ / l.
         let (r, beta) = paper_car().steady_state(1.0, 0.05);
         assert!((r / (0.05 / 2.6) - 1.0).abs() < 1e-3);
-        assert!((beta / (1.56 / 2.6 * 0.05) - 1.0).abs() < 1e-3);
+        // The sideslip shape term m a vx² / (l b K_r) is 4e-3 at 1 m/s.
+        assert!((beta / (1.56 / 2.6 * 0.05) - 1.0).abs() < 1e-2);
     }
 
     #[test]
