@@ -84,6 +84,22 @@ pub fn paper_limits(mu: f64, vx: f64) -> (f64, f64) {
     (yaw_rate_limit, libm::atan(0.02 * mu * G))
 }
 
+/// Stage 2 (eqs 4–6): the desired yaw rate and sideslip `(γ_des, β_des)` for speed `vx` and
+/// steer `delta_f`, each limited by [`limited`]; pass `f64::INFINITY` for a missing limit.
+pub fn desired(
+    params: &BicycleParams,
+    vx: f64,
+    delta_f: f64,
+    yaw_rate_limit: f64,
+    sideslip_limit: f64,
+) -> (f64, f64) {
+    let (yaw_rate, sideslip) = params.steady_state(vx, delta_f);
+    (
+        limited(yaw_rate, yaw_rate_limit, delta_f),
+        limited(sideslip, sideslip_limit, delta_f),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,679 @@
+//! Torque allocation (paper eqs 8–17): effectiveness matrix, per-wheel bounds, workload weights,
+//! and Härkegård's bounded weighted-least-squares active-set solver (`no_std`, fixed size).
+//!
+//! # The problem
+//!
+//! With `u = [T_fl, T_fr, T_rl, T_rr]` (N·m) and `v = [F_x,des, M_z,des]`:
+//!
+//! ```text
+//! min  ‖Γ u‖² + ξ ‖W_v (B u − v)‖²      subject to  lower ≤ u ≤ upper          (eqs 14–17)
+//! ```
+//!
+//! * `B` (eq 8, [`effectiveness`]) with `d = track / 2`.
+//! * Bounds ([`wheel_bounds`]): the motor envelope `|T| ≤ min(T_peak, P_peak / |ω|)`, 0 above
+//!   the maximum rotor speed ([`MotorEnvelope::torque_limit`]); and the friction ellipse (eq 9)
+//!   `|F_x| ≤ √((μF_z)² − F_y²)`, `|T| ≤ R |F_x|` (eq 11 in steady state), with `F_y` from eq 10
+//!   (see [`lateral_force_estimate`] for how its undefined `k` is read).
+//! * `Γ = diag(ψᵢ / (μᵢ F_zᵢ R))` (eq 14, [`cost_weights`]), `μᵢ = 1` when friction is left out of
+//!   the cost; the denominator is floored at [`MIN_TYRE_CAPACITY`] so a lifted wheel gives a
+//!   large finite weight, never a division by zero.
+//! * ψ (eqs 12–13, [`workload_weights`]) from the previous step's torques, regularised with a
+//!   floor: `ψᵢ = (Ωᵢ + floor) / Σ (Ωⱼ + floor)`.
+//!
+//! # Infeasible demands
+//!
+//! When the bounds cannot deliver `v`, the residual `B u − v` is shared out by `W_v`: the
+//! demand with the larger weight is met first (with `W_v = diag(1, 100)` the yaw moment wins
+//! over traction, the paper's low-μ priority). The solution is always within the bounds.
+//!
+//! # The active-set method
+//!
+//! [`solve_active_set`] follows Härkegård's `wls_alloc` (QCAT, "Efficient active set algorithms
+//! for solving constrained least squares problems in aircraft control allocation", 2002) on the
+//! stacked form of eq 17, `min ‖A u − c‖²` with `A = [√ξ W_v B; Γ]`, `c = [√ξ W_v v; 0]`. Each
+//! iteration solves the equality-constrained least-squares step for the free torques by
+//! Householder QR (6 × ≤4, no normal equations), then either walks to the first bound it hits
+//! (which becomes active) or, if the full step is feasible, checks the Lagrange multipliers of
+//! the active bounds and frees the most negative. It starts from the previous solution and
+//! active set ([`ActiveSetState`]) and stops after `max_iterations`; every iterate is within the
+//! bounds, so an early stop still returns admissible torques.
+
+// Index loops over wheels and matrix rows read like the equations; iterators would not.
+#![allow(clippy::needless_range_loop)]
+
+#[cfg(feature = "std")]
+pub mod clarabel;
+
+use crate::kernels::fuzzy::clamp;
+
+/// Number of wheel torques.
+pub const WHEELS: usize = 4;
+
+/// Floor of `μ F_z R` (N·m) in Γ, so a lifted or unloaded wheel gives a finite weight.
+pub const MIN_TYRE_CAPACITY: f64 = 1.0;
+
+/// The geometry eq 8 needs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry {
+    /// Centre of gravity to front axle a (m).
+    pub cg_to_front: f64,
+    /// Half the track, eq 8's d (m).
+    pub half_track: f64,
+    /// Tyre rolling radius R (m).
+    pub wheel_radius: f64,
+}
+
+/// The control effectiveness matrix B of eq 8 for front steer `delta_f`: `v = B u`.
+pub fn effectiveness(geometry: &Geometry, delta_f: f64) -> [[f64; WHEELS]; 2] {
+    let (sin, cos) = (libm::sin(delta_f), libm::cos(delta_f));
+    let (a, d, r) = (
+        geometry.cg_to_front,
+        geometry.half_track,
+        geometry.wheel_radius,
+    );
+    [
+        [cos / r, cos / r, 1.0 / r, 1.0 / r],
+        [
+            (-d * cos + a * sin) / r,
+            (d * cos + a * sin) / r,
+            -d / r,
+            d / r,
+        ],
+    ]
+}
+
+/// The in-wheel motor envelope (paper Table 3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotorEnvelope {
+    /// Peak torque T_m (N·m).
+    pub peak_torque: f64,
+    /// Peak power P_m (W).
+    pub peak_power: f64,
+    /// Maximum rotor speed (rad/s).
+    pub max_speed: f64,
+}
+
+impl MotorEnvelope {
+    /// The largest |T| at wheel speed `omega`: `min(T_peak, P_peak / |ω|)`, 0 above max speed.
+    /// A NaN speed gives 0.
+    pub fn torque_limit(&self, omega: f64) -> f64 {
+        let speed = libm::fabs(omega);
+        if speed > self.max_speed || speed.is_nan() {
+            0.0
+        } else if speed * self.peak_torque > self.peak_power {
+            self.peak_power / speed
+        } else {
+            self.peak_torque
+        }
+    }
+}
+
+/// Eq 10's lateral force magnitude under pure slip (N), for the friction bound.
+///
+/// Eq 10 prints `F_y = −K_α √(1 − (F_x/μF_z)²) (μ/k) atan(K_α π α / (2 μ F_z))` without defining
+/// `k`. yawc reads `K_α μ / k` as `2 μ F_z / π` (i.e. `k = π K_α / (2 F_z)`), the only choice
+/// for which eq 10 has slope `K_α` at small α and saturates at the friction ellipse at large α
+/// (the simplified tyre of the paper's ref [2]). With that reading eq 10 substituted into eq 9
+/// collapses to `|F_x| ≤ μF_z` for every α, so it cannot be used with the *same* F_x on both
+/// sides; yawc evaluates it at `F_x = 0`: the lateral force the tyre carries at its current slip
+/// angle, which the longitudinal force must leave room for. `stiffness` is the tyre's (half the
+/// axle's) cornering stiffness, positive (N/rad).
+pub fn lateral_force_estimate(mu: f64, fz: f64, alpha: f64, stiffness: f64) -> f64 {
+    let capacity = mu * fz;
+    if capacity.is_nan() || capacity <= 0.0 {
+        return 0.0;
+    }
+    let saturation = 2.0 * capacity / core::f64::consts::PI;
+    saturation * libm::fabs(libm::atan(stiffness * alpha / saturation))
+}
+
+/// Friction-ellipse torque limit (eq 9): `R √((μF_z)² − F_y²)` with `F_y` from
+/// [`lateral_force_estimate`]; 0 for a wheel without load.
+pub fn friction_torque_limit(mu: f64, fz: f64, alpha: f64, stiffness: f64, radius: f64) -> f64 {
+    let capacity = mu * fz;
+    if capacity.is_nan() || capacity <= 0.0 {
+        return 0.0;
+    }
+    let lateral = lateral_force_estimate(mu, fz, alpha, stiffness);
+    let spare = capacity * capacity - lateral * lateral;
+    if spare > 0.0 {
+        radius * libm::sqrt(spare)
+    } else {
+        0.0
+    }
+}
+
+/// What the allocator reads from the sensors, per wheel, order fl fr rl rr.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WheelInputs {
+    /// Vertical loads F_z (N).
+    pub fz: [f64; WHEELS],
+    /// Adhesion under each wheel (the ideal estimator's true value, see the interpreter).
+    pub mu: [f64; WHEELS],
+    /// Wheel speeds ω (rad/s).
+    pub omega: [f64; WHEELS],
+    /// Slip angles α (rad).
+    pub alpha: [f64; WHEELS],
+}
+
+/// Which bounds apply and the data they need.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundsConfig {
+    pub motor: MotorEnvelope,
+    /// Apply the motor envelope.
+    pub motor_bound: bool,
+    /// Apply the friction ellipse.
+    pub friction_bound: bool,
+    /// Per-tyre cornering stiffness (N/rad, positive): axle stiffness / 2.
+    pub tyre_stiffness: [f64; WHEELS],
+    /// Tyre rolling radius R (m).
+    pub wheel_radius: f64,
+}
+
+/// Per-wheel symmetric torque bounds `(lower, upper)`: the tighter of the enabled limits,
+/// ±∞ when none is enabled.
+pub fn wheel_bounds(config: &BoundsConfig, wheels: &WheelInputs) -> ([f64; WHEELS], [f64; WHEELS]) {
+    let mut lower = [f64::NEG_INFINITY; WHEELS];
+    let mut upper = [f64::INFINITY; WHEELS];
+    for i in 0..WHEELS {
+        let mut limit = f64::INFINITY;
+        if config.motor_bound {
+            let motor = config.motor.torque_limit(wheels.omega[i]);
+            if motor < limit {
+                limit = motor;
+            }
+        }
+        if config.friction_bound {
+            let friction = friction_torque_limit(
+                wheels.mu[i],
+                wheels.fz[i],
+                wheels.alpha[i],
+                config.tyre_stiffness[i],
+                config.wheel_radius,
+            );
+            if friction < limit {
+                limit = friction;
+            }
+        }
+        lower[i] = -limit;
+        upper[i] = limit;
+    }
+    (lower, upper)
+}
+
+/// How ψ is chosen (mirrors `ir::WorkloadWeights`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Weights {
+    /// ψ = 1/4 for every wheel.
+    Equal,
+    /// `ψᵢ = (Ωᵢ + floor) / Σ(Ωⱼ + floor)` (eqs 12–13), `floor > 0`.
+    Workload { floor: f64 },
+}
+
+/// ψ of eqs 12–13 from the previous step's torques: `Ωᵢ = (T_prev,i / R)² / max(μᵢF_zᵢ, ε)²`
+/// with `ε = MIN_TYRE_CAPACITY / R`. A non-positive floor is treated as the smallest positive
+/// number so 0/0 cannot happen.
+pub fn workload_weights(
+    weights: Weights,
+    previous_torque: &[f64; WHEELS],
+    wheels: &WheelInputs,
+    wheel_radius: f64,
+) -> [f64; WHEELS] {
+    match weights {
+        Weights::Equal => [0.25; WHEELS],
+        Weights::Workload { floor } => {
+            let floor = if floor > 0.0 {
+                floor
+            } else {
+                f64::MIN_POSITIVE
+            };
+            let mut workload = [0.0; WHEELS];
+            let mut total = 0.0;
+            for i in 0..WHEELS {
+                let force = previous_torque[i] / wheel_radius;
+                let capacity = max_positive(
+                    wheels.mu[i] * wheels.fz[i],
+                    MIN_TYRE_CAPACITY / wheel_radius,
+                );
+                workload[i] = force * force / (capacity * capacity) + floor;
+                total += workload[i];
+            }
+            let mut psi = [0.0; WHEELS];
+            for i in 0..WHEELS {
+                psi[i] = workload[i] / total;
+            }
+            psi
+        }
+    }
+}
+
+/// `x` if it exceeds `floor`, else `floor` (NaN gives NaN).
+fn max_positive(x: f64, floor: f64) -> f64 {
+    if x.is_nan() || x > floor {
+        x
+    } else {
+        floor
+    }
+}
+
+/// Γ of eq 14: `ψᵢ / max(μᵢ F_zᵢ R, MIN_TYRE_CAPACITY)`, with `μᵢ = 1` when
+/// `friction_in_cost` is false.
+pub fn cost_weights(
+    psi: &[f64; WHEELS],
+    wheels: &WheelInputs,
+    wheel_radius: f64,
+    friction_in_cost: bool,
+) -> [f64; WHEELS] {
+    let mut gamma = [0.0; WHEELS];
+    for i in 0..WHEELS {
+        let mu = if friction_in_cost { wheels.mu[i] } else { 1.0 };
+        gamma[i] = psi[i] / max_positive(mu * wheels.fz[i] * wheel_radius, MIN_TYRE_CAPACITY);
+    }
+    gamma
+}
+
+/// One allocation problem, fully numeric.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Problem {
+    /// Effectiveness matrix B (eq 8).
+    pub effectiveness: [[f64; WHEELS]; 2],
+    /// Demand v = [F_x,des, M_z,des].
+    pub demand: [f64; 2],
+    /// Diagonal of Γ.
+    pub cost: [f64; WHEELS],
+    /// Diagonal of W_v.
+    pub demand_weight: [f64; 2],
+    /// Allocation weight coefficient ξ.
+    pub xi: f64,
+    pub lower: [f64; WHEELS],
+    pub upper: [f64; WHEELS],
+}
+
+impl Problem {
+    /// `B u`.
+    pub fn delivered(&self, u: &[f64; WHEELS]) -> [f64; 2] {
+        let mut out = [0.0; 2];
+        for (j, row) in self.effectiveness.iter().enumerate() {
+            for i in 0..WHEELS {
+                out[j] += row[i] * u[i];
+            }
+        }
+        out
+    }
+
+    /// `‖B u − v‖` in the units of v.
+    pub fn residual(&self, u: &[f64; WHEELS]) -> f64 {
+        let bu = self.delivered(u);
+        let (ex, ez) = (bu[0] - self.demand[0], bu[1] - self.demand[1]);
+        libm::sqrt(ex * ex + ez * ez)
+    }
+
+    /// `‖Γu‖² + ξ‖W_v(Bu − v)‖²`.
+    pub fn objective(&self, u: &[f64; WHEELS]) -> f64 {
+        let mut cost = 0.0;
+        for i in 0..WHEELS {
+            let g = self.cost[i] * u[i];
+            cost += g * g;
+        }
+        let bu = self.delivered(u);
+        for j in 0..2 {
+            let e = self.demand_weight[j] * (bu[j] - self.demand[j]);
+            cost += self.xi * e * e;
+        }
+        cost
+    }
+
+    /// Whether every number is finite (bounds may be infinite but not NaN, `lower ≤ upper`).
+    pub fn is_well_formed(&self) -> bool {
+        let rows_finite = self
+            .effectiveness
+            .iter()
+            .all(|row| row.iter().all(|x| x.is_finite()));
+        rows_finite
+            && self.demand.iter().all(|x| x.is_finite())
+            && self.cost.iter().all(|x| x.is_finite() && *x > 0.0)
+            && self.demand_weight.iter().all(|x| x.is_finite())
+            && self.xi.is_finite()
+            && self.xi >= 0.0
+            && (0..WHEELS).all(|i| {
+                !self.lower[i].is_nan() && !self.upper[i].is_nan() && self.lower[i] <= self.upper[i]
+            })
+    }
+
+    /// The stacked least-squares form of eq 17: `A = [√ξ W_v B; Γ]`, `c = [√ξ W_v v; 0]`.
+    fn stacked(&self) -> ([[f64; WHEELS]; 6], [f64; 6]) {
+        let root_xi = libm::sqrt(self.xi);
+        let mut a = [[0.0; WHEELS]; 6];
+        let mut c = [0.0; 6];
+        for j in 0..2 {
+            let w = root_xi * self.demand_weight[j];
+            for i in 0..WHEELS {
+                a[j][i] = w * self.effectiveness[j][i];
+            }
+            c[j] = w * self.demand[j];
+        }
+        for i in 0..WHEELS {
+            a[2 + i][i] = self.cost[i];
+        }
+        (a, c)
+    }
+}
+
+/// Which bound a torque sits on in the active set.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Active {
+    #[default]
+    Free,
+    Lower,
+    Upper,
+}
+
+/// Warm start of the active-set solver: the previous solution and its active set.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ActiveSetState {
+    pub torque: [f64; WHEELS],
+    pub active: [Active; WHEELS],
+}
+
+impl ActiveSetState {
+    /// Cold start: zero torque, every bound inactive.
+    pub const fn new() -> Self {
+        ActiveSetState {
+            torque: [0.0; WHEELS],
+            active: [Active::Free; WHEELS],
+        }
+    }
+}
+
+/// What the solver reports besides the torques.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solution {
+    pub torque: [f64; WHEELS],
+    /// Iterations used (each solves one least-squares step).
+    pub iterations: u32,
+    /// Whether the KKT conditions held before the iteration limit.
+    pub converged: bool,
+}
+
+/// Härkegård's active-set WLS solve of `problem`, warm-started from `state` and updating it.
+///
+/// The problem must be [`Problem::is_well_formed`]; otherwise the torques are the warm start
+/// clamped to the bounds (finite if the bounds are) and `converged` is false. Never panics,
+/// never allocates; at most `max_iterations` least-squares steps.
+pub fn solve_active_set(
+    problem: &Problem,
+    state: &mut ActiveSetState,
+    max_iterations: u32,
+) -> Solution {
+    let (lower, upper) = (problem.lower, problem.upper);
+    // Feasible start consistent with the active set.
+    let mut u = [0.0; WHEELS];
+    let mut active = state.active;
+    for i in 0..WHEELS {
+        let previous = if state.torque[i].is_finite() {
+            state.torque[i]
+        } else {
+            0.0
+        };
+        u[i] = clamp(previous, lower[i], upper[i]);
+        if !u[i].is_finite() {
+            u[i] = 0.0;
+        }
+        match active[i] {
+            Active::Lower if lower[i].is_finite() => u[i] = lower[i],
+            Active::Upper if upper[i].is_finite() => u[i] = upper[i],
+            _ => active[i] = Active::Free,
+        }
+    }
+    if !problem.is_well_formed() {
+        state.torque = u;
+        state.active = [Active::Free; WHEELS];
+        return Solution {
+            torque: u,
+            iterations: 0,
+            converged: false,
+        };
+    }
+    let (a, c) = problem.stacked();
+    let mut iterations = 0;
+    let mut converged = false;
+    while iterations < max_iterations {
+        iterations += 1;
+        let d = stacked_residual(&a, &c, &u);
+        let free = [
+            active[0] == Active::Free,
+            active[1] == Active::Free,
+            active[2] == Active::Free,
+            active[3] == Active::Free,
+        ];
+        let step = least_squares(&a, &free, &d);
+        let mut feasible = true;
+        for i in 0..WHEELS {
+            if free[i] {
+                let target = u[i] + step[i];
+                if target < lower[i] || target > upper[i] {
+                    feasible = false;
+                }
+            }
+        }
+        if feasible {
+            for i in 0..WHEELS {
+                if free[i] {
+                    u[i] += step[i];
+                }
+            }
+            // Lagrange multipliers of the active bounds: λᵢ = sᵢ (Aᵀ d)ᵢ, sᵢ = +1 upper, −1 lower.
+            let d = stacked_residual(&a, &c, &u);
+            let mut most_negative = 0.0;
+            let mut release = WHEELS;
+            for i in 0..WHEELS {
+                let sign = match active[i] {
+                    Active::Free => continue,
+                    Active::Lower => -1.0,
+                    Active::Upper => 1.0,
+                };
+                if lower[i] == upper[i] {
+                    continue;
+                }
+                let mut gradient = 0.0;
+                let mut scale = 0.0;
+                for (row, &residual) in a.iter().zip(d.iter()) {
+                    gradient += row[i] * residual;
+                    scale += libm::fabs(row[i] * residual);
+                }
+                let lambda = sign * gradient;
+                if lambda < -MULTIPLIER_TOLERANCE * scale && lambda < most_negative {
+                    most_negative = lambda;
+                    release = i;
+                }
+            }
+            if release == WHEELS {
+                converged = true;
+                break;
+            }
+            active[release] = Active::Free;
+        } else {
+            // Walk to the first bound the step crosses.
+            let mut fraction = 1.0;
+            let mut blocking = WHEELS;
+            let mut blocking_bound = Active::Free;
+            for i in 0..WHEELS {
+                if !free[i] {
+                    continue;
+                }
+                let (distance, bound) = if step[i] < 0.0 {
+                    ((lower[i] - u[i]) / step[i], Active::Lower)
+                } else if step[i] > 0.0 {
+                    ((upper[i] - u[i]) / step[i], Active::Upper)
+                } else {
+                    continue;
+                };
+                if distance < fraction || blocking == WHEELS && distance <= fraction {
+                    fraction = if distance > 0.0 { distance } else { 0.0 };
+                    blocking = i;
+                    blocking_bound = bound;
+                }
+            }
+            for i in 0..WHEELS {
+                if free[i] {
+                    u[i] = clamp(u[i] + fraction * step[i], lower[i], upper[i]);
+                }
+            }
+            if blocking < WHEELS {
+                u[blocking] = if blocking_bound == Active::Lower {
+                    lower[blocking]
+                } else {
+                    upper[blocking]
+                };
+                active[blocking] = blocking_bound;
+            }
+        }
+    }
+    state.torque = u;
+    state.active = active;
+    Solution {
+        torque: u,
+        iterations,
+        converged,
+    }
+}
+
+/// Relative tolerance below zero a multiplier may have and still count as non-negative.
+const MULTIPLIER_TOLERANCE: f64 = 1e-12;
+
+/// `c − A u`.
+fn stacked_residual(a: &[[f64; WHEELS]; 6], c: &[f64; 6], u: &[f64; WHEELS]) -> [f64; 6] {
+    let mut d = *c;
+    for (r, row) in a.iter().enumerate() {
+        for i in 0..WHEELS {
+            d[r] -= row[i] * u[i];
+        }
+    }
+    d
+}
+
+/// The least-squares step `p` (zero on bound torques) minimising `‖A_free p_free − d‖`, by
+/// Householder QR of the free columns. A rank-deficient column gives a zero step for it.
+fn least_squares(a: &[[f64; WHEELS]; 6], free: &[bool; WHEELS], d: &[f64; 6]) -> [f64; WHEELS] {
+    let mut columns = [0usize; WHEELS];
+    let mut n = 0;
+    for (i, &is_free) in free.iter().enumerate() {
+        if is_free {
+            columns[n] = i;
+            n += 1;
+        }
+    }
+    let mut m = [[0.0; WHEELS]; 6];
+    for r in 0..6 {
+        for k in 0..n {
+            m[r][k] = a[r][columns[k]];
+        }
+    }
+    let mut rhs = *d;
+    for k in 0..n {
+        let mut norm = 0.0;
+        for row in m.iter().skip(k) {
+            norm += row[k] * row[k];
+        }
+        let norm = libm::sqrt(norm);
+        if norm == 0.0 {
+            continue;
+        }
+        let alpha = if m[k][k] > 0.0 { -norm } else { norm };
+        let mut v = [0.0; 6];
+        for r in k..6 {
+            v[r] = m[r][k];
+        }
+        v[k] -= alpha;
+        let mut v_norm = 0.0;
+        for x in v.iter().skip(k) {
+            v_norm += x * x;
+        }
+        if v_norm == 0.0 {
+            continue;
+        }
+        for j in k..n {
+            let mut s = 0.0;
+            for r in k..6 {
+                s += v[r] * m[r][j];
+            }
+            let f = 2.0 * s / v_norm;
+            for r in k..6 {
+                m[r][j] -= f * v[r];
+            }
+        }
+        let mut s = 0.0;
+        for r in k..6 {
+            s += v[r] * rhs[r];
+        }
+        let f = 2.0 * s / v_norm;
+        for r in k..6 {
+            rhs[r] -= f * v[r];
+        }
+    }
+    let mut solution = [0.0; WHEELS];
+    for k in (0..n).rev() {
+        let mut s = rhs[k];
+        for j in k + 1..n {
+            s -= m[k][j] * solution[j];
+        }
+        solution[k] = if m[k][k] != 0.0 { s / m[k][k] } else { 0.0 };
+    }
+    let mut step = [0.0; WHEELS];
+    for k in 0..n {
+        step[columns[k]] = solution[k];
+    }
+    step
+}
+
+/// Equal split (the `Equal` allocation): `T_i = F_x,des · R / 4`, clamped to each wheel's
+/// motor envelope. Also the safe fallback's torques.
+pub fn equal_split(
+    fx_des: f64,
+    motor: &MotorEnvelope,
+    omega: &[f64; WHEELS],
+    wheel_radius: f64,
+) -> [f64; WHEELS] {
+    let share = if fx_des.is_finite() {
+        fx_des * wheel_radius / 4.0
+    } else {
+        0.0
+    };
+    let share = if share.is_finite() { share } else { 0.0 };
+    let mut torque = [0.0; WHEELS];
+    for i in 0..WHEELS {
+        let limit = motor.torque_limit(omega[i]);
+        torque[i] = clamp(share, -limit, limit);
+    }
+    torque
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn motor_envelope_corners() {
+        let motor = MotorEnvelope {
+            peak_torque: 340.0,
+            peak_power: 28_000.0,
+            max_speed: 125.66,
+        };
+        assert_eq!(motor.torque_limit(0.0), 340.0);
+        assert_eq!(motor.torque_limit(-50.0), 340.0);
+        assert!((motor.torque_limit(100.0) - 280.0).abs() < 1e-12);
+        assert_eq!(motor.torque_limit(130.0), 0.0);
+        assert_eq!(motor.torque_limit(f64::NAN), 0.0);
+    }
+
+    #[test]
+    fn lateral_force_is_linear_then_saturates() {
+        let (mu, fz, k) = (0.8, 4000.0, 45_000.0);
+        let small = lateral_force_estimate(mu, fz, 1e-4, k);
+        assert!((small / (k * 1e-4) - 1.0).abs() < 1e-5);
+        let large = lateral_force_estimate(mu, fz, 1.5, k);
+        assert!(large < mu * fz && large > 0.97 * mu * fz);
+        assert_eq!(friction_torque_limit(mu, fz, 0.0, k, 0.3), mu * fz * 0.3);
+        assert_eq!(friction_torque_limit(mu, 0.0, 0.1, k, 0.3), 0.0);
+    }
+}

@@ -1,0 +1,303 @@
+//! Mamdani fuzzy inference (paper Tables 1–2): membership functions, scaling, rules, defuzzifiers.
+//!
+//! The semantics follow fuzzylite so results can be cross-checked against mainstream tools:
+//!
+//! 1. every physical input is mapped affinely from its `range` onto its `universe` and clamped
+//!    to the universe ([`scale_input`]);
+//! 2. a rule's firing strength is the AND ([`AndOp`], min or product) of its antecedent
+//!    memberships, folded left to right starting from 1;
+//! 3. implication ([`Implication`], min or product) shapes the consequent term by the strength;
+//!    aggregation is max. Because min and product are monotone in the strength, the aggregated
+//!    membership at `x` is `max_t imp(a_t, μ_t(x))` with `a_t` the largest strength of the rules
+//!    whose consequent is term `t` — exactly (not approximately) the per-rule maximum;
+//! 4. the defuzzifier is [`Defuzzifier::Centroid`] (midpoint rule over `resolution` samples,
+//!    `x_i = lo + (i + ½)·dx`, `dx = (hi − lo) / resolution`, as fuzzylite does) or
+//!    [`Defuzzifier::WeightedAverage`] (`Σ wᵣ cᵣ / Σ wᵣ` over every rule, `cᵣ` the
+//!    [`MembershipFn::centre`] of its consequent term);
+//! 5. when no rule fires (zero total weight or area) the crisp value is the centre of the output
+//!    universe;
+//! 6. the crisp value is mapped affinely from the output universe onto the output `range`.
+//!
+//! A NaN input makes the output NaN (so the caller's non-finite check sees it); infinite inputs
+//! are clamped to the universe like any other out-of-range value.
+
+/// A membership function; mirrors `yawc_dsl::ir::Membership` (the core cannot depend on it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MembershipFn {
+    /// Rises from `a` to a peak of 1 at `b`, falls to 0 at `c` (`a ≤ b ≤ c`).
+    Triangle { a: f64, b: f64, c: f64 },
+    /// Rises from `a` to `b`, 1 on `[b, c]`, falls to 0 at `d`.
+    Trapezoid { a: f64, b: f64, c: f64, d: f64 },
+    /// `exp(−(x − mean)² / (2 sigma²))`.
+    Gaussian { mean: f64, sigma: f64 },
+    /// 1 for `x ≤ a`, falls linearly to 0 at `b`, 0 beyond.
+    ShoulderLeft { a: f64, b: f64 },
+    /// 0 for `x ≤ a`, rises linearly to 1 at `b`, 1 beyond.
+    ShoulderRight { a: f64, b: f64 },
+}
+
+impl MembershipFn {
+    /// The degree of membership of `x`, in `[0, 1]` (fuzzylite's formulas).
+    pub fn degree(&self, x: f64) -> f64 {
+        match *self {
+            MembershipFn::Triangle { a, b, c } => {
+                if x < a || x > c {
+                    0.0
+                } else if x == b {
+                    1.0
+                } else if x < b {
+                    (x - a) / (b - a)
+                } else {
+                    (c - x) / (c - b)
+                }
+            }
+            MembershipFn::Trapezoid { a, b, c, d } => {
+                if x < a || x > d {
+                    0.0
+                } else if x < b {
+                    (x - a) / (b - a)
+                } else if x <= c {
+                    1.0
+                } else if x < d {
+                    (d - x) / (d - c)
+                } else {
+                    0.0
+                }
+            }
+            MembershipFn::Gaussian { mean, sigma } => {
+                let z = x - mean;
+                libm::exp(-(z * z) / (2.0 * sigma * sigma))
+            }
+            MembershipFn::ShoulderLeft { a, b } => {
+                if x <= a {
+                    1.0
+                } else if x >= b {
+                    0.0
+                } else {
+                    (b - x) / (b - a)
+                }
+            }
+            MembershipFn::ShoulderRight { a, b } => {
+                if x <= a {
+                    0.0
+                } else if x >= b {
+                    1.0
+                } else {
+                    (x - a) / (b - a)
+                }
+            }
+        }
+    }
+
+    /// The representative value used by `weighted_average`: a triangle's peak, the middle of a
+    /// trapezoid's plateau, a gaussian's mean, a shoulder's corner (where it reaches 1).
+    pub fn centre(&self) -> f64 {
+        match *self {
+            MembershipFn::Triangle { b, .. } => b,
+            MembershipFn::Trapezoid { b, c, .. } => 0.5 * (b + c),
+            MembershipFn::Gaussian { mean, .. } => mean,
+            MembershipFn::ShoulderLeft { a, .. } => a,
+            MembershipFn::ShoulderRight { b, .. } => b,
+        }
+    }
+}
+
+/// How antecedent memberships combine into a rule's firing strength.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AndOp {
+    Min,
+    Product,
+}
+
+/// How a rule's firing strength shapes its consequent term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Implication {
+    Min,
+    Product,
+}
+
+/// How the aggregated output set becomes one crisp value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Defuzzifier {
+    /// Midpoint rule over `resolution` samples of the output universe.
+    Centroid { resolution: u32 },
+    /// `Σ wᵣ cᵣ / Σ wᵣ` over every rule, `cᵣ` the centre of its consequent term.
+    WeightedAverage,
+}
+
+/// Physical range and normalised universe of one input or output.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scaling {
+    /// Physical `[lo, hi]`.
+    pub range: [f64; 2],
+    /// Normalised `[lo, hi]`, `lo < hi`.
+    pub universe: [f64; 2],
+}
+
+/// A Mamdani system with one output, as plain borrowed data (const-constructible with
+/// `'static` slices, or borrowed from the interpreter's owned tables).
+///
+/// Terms of all inputs are concatenated in `input_terms`; a rule's antecedent holds, for each
+/// input in order, an index into `input_terms`. `antecedents` is row-major:
+/// `antecedents[r * inputs.len() + k]` is rule `r`'s term for input `k`.
+#[derive(Clone, Copy, Debug)]
+pub struct FuzzySystem<'a> {
+    pub inputs: &'a [Scaling],
+    pub input_terms: &'a [MembershipFn],
+    pub output: Scaling,
+    pub output_terms: &'a [MembershipFn],
+    pub antecedents: &'a [u16],
+    /// One index into `output_terms` per rule.
+    pub consequents: &'a [u16],
+    pub and: AndOp,
+    pub implication: Implication,
+    pub defuzzifier: Defuzzifier,
+}
+
+/// Affine map of `x` from `from` onto `to`; the identity (bit for bit) when `from == to`.
+pub fn affine(x: f64, from: [f64; 2], to: [f64; 2]) -> f64 {
+    if from == to {
+        x
+    } else {
+        to[0] + (x - from[0]) * (to[1] - to[0]) / (from[1] - from[0])
+    }
+}
+
+/// `x` clamped to `[lo, hi]`; NaN stays NaN.
+pub fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
+    }
+}
+
+/// Step 1: a physical input mapped onto its universe and clamped to it.
+pub fn scale_input(x: f64, scaling: &Scaling) -> f64 {
+    let u = scaling.universe;
+    clamp(affine(x, scaling.range, u), u[0], u[1])
+}
+
+/// The larger of two numbers; `b` if either is NaN-free and `a` is not greater.
+fn max(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+fn min(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+impl AndOp {
+    pub fn apply(self, a: f64, b: f64) -> f64 {
+        match self {
+            AndOp::Min => min(a, b),
+            AndOp::Product => a * b,
+        }
+    }
+}
+
+impl Implication {
+    pub fn apply(self, strength: f64, membership: f64) -> f64 {
+        match self {
+            Implication::Min => min(strength, membership),
+            Implication::Product => strength * membership,
+        }
+    }
+}
+
+/// Evaluates `system` on physical `inputs` (one per system input, in order).
+///
+/// `activation` is scratch space of at least `system.output_terms.len()` entries (the
+/// per-term aggregated strength); it is overwritten. Missing indices (malformed data) count as
+/// zero membership, never a panic. See the module docs for the operation order.
+pub fn evaluate(system: &FuzzySystem<'_>, inputs: &[f64], activation: &mut [f64]) -> f64 {
+    let n_inputs = system.inputs.len();
+    for x in inputs.iter().take(n_inputs) {
+        if x.is_nan() {
+            return f64::NAN;
+        }
+    }
+    for a in activation.iter_mut() {
+        *a = 0.0;
+    }
+    let universe = system.output.universe;
+    let mut weighted_sum = 0.0;
+    let mut weight_total = 0.0;
+    for (r, &consequent) in system.consequents.iter().enumerate() {
+        let mut strength = 1.0;
+        for k in 0..n_inputs {
+            let degree = match (
+                system.antecedents.get(r * n_inputs + k),
+                system.inputs.get(k),
+                inputs.get(k),
+            ) {
+                (Some(&term), Some(scaling), Some(&x)) => system
+                    .input_terms
+                    .get(term as usize)
+                    .map_or(0.0, |m| m.degree(scale_input(x, scaling))),
+                _ => 0.0,
+            };
+            strength = system.and.apply(strength, degree);
+        }
+        if let Some(slot) = activation.get_mut(consequent as usize) {
+            *slot = max(*slot, strength);
+        }
+        if let Some(term) = system.output_terms.get(consequent as usize) {
+            weighted_sum += strength * term.centre();
+            weight_total += strength;
+        }
+    }
+    let crisp = match system.defuzzifier {
+        Defuzzifier::WeightedAverage => {
+            if weight_total > 0.0 {
+                weighted_sum / weight_total
+            } else {
+                0.5 * (universe[0] + universe[1])
+            }
+        }
+        Defuzzifier::Centroid { resolution } => centroid(system, activation, universe, resolution),
+    };
+    affine(crisp, universe, system.output.range)
+}
+
+/// Midpoint-rule centroid of the aggregated output set over `universe`.
+fn centroid(
+    system: &FuzzySystem<'_>,
+    activation: &[f64],
+    universe: [f64; 2],
+    resolution: u32,
+) -> f64 {
+    let samples = if resolution == 0 { 1 } else { resolution };
+    let dx = (universe[1] - universe[0]) / f64::from(samples);
+    let mut moment = 0.0;
+    let mut area = 0.0;
+    for i in 0..samples {
+        let x = universe[0] + (f64::from(i) + 0.5) * dx;
+        let mut membership = 0.0;
+        for (term, &strength) in system.output_terms.iter().zip(activation.iter()) {
+            if strength > 0.0 {
+                membership = max(
+                    membership,
+                    system.implication.apply(strength, term.degree(x)),
+                );
+            }
+        }
+        moment += x * membership;
+        area += membership;
+    }
+    if area > 0.0 {
+        moment / area
+    } else {
+        0.5 * (universe[0] + universe[1])
+    }
+}
