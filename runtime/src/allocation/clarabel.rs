@@ -1,10 +1,13 @@
 //! The allocation QP through clarabel's interior-point solver (std): the reference solution for
 //! the active-set method, plus a total electric power limit `Σ Tᵢ ωᵢ ≤ P` a box cannot express.
 //!
-//! The QP is posed in clarabel's standard form `min ½ uᵀPu + qᵀu` s.t. `Au + s = b`, `s ≥ 0`:
-//! `P = 2 (Γ² + ξ Bᵀ W_v² B)` (upper triangle), `q = −2 ξ Bᵀ W_v² v`, one row per finite bound
-//! (`u ≤ upper`, `−u ≤ −lower`) and, when given, one row `ωᵀ u ≤ P`. Torques are scaled by
-//! [`TORQUE_SCALE`] inside the solver so the variables are of order one. This path allocates
+//! The QP is posed in clarabel's standard form `min ½ xᵀPx + qᵀx` s.t. `Ax + s = b`, `s ∈ K` in
+//! the stacked least-squares form of eq 17: `x = [u, y]`, minimise `‖y‖²` subject to
+//! `[√ξ W_v B; Γ] u − y = [√ξ W_v v; 0]` (a zero cone), one row per finite bound (`u ≤ upper`,
+//! `−u ≤ −lower`) and, when given, one row `ωᵀ u ≤ P` (nonnegative cone). The objective is then
+//! the allocation cost itself rather than a large constant minus it, so clarabel's tolerances
+//! apply to the cost. Torques are scaled by their box half-width (or [`TORQUE_SCALE`] when
+//! unbounded) and the cost by a normaliser (see [`solve`]) so every number is of order one. This path allocates
 //! (clarabel builds sparse matrices); it is the std reference, not the ECU path.
 
 // Index loops over wheels and matrix rows read like the equations; iterators would not.
@@ -12,7 +15,8 @@
 
 use ::clarabel::algebra::CscMatrix;
 use ::clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT,
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+    SupportedConeT, ZeroConeT,
 };
 
 use super::{Problem, WHEELS};
@@ -41,6 +45,10 @@ pub struct PowerLimit {
 }
 
 /// Solves `problem` (optionally with `power`) and returns the torques (N·m).
+///
+/// Clarabel's gap test is relative only for objectives above 1, so the objective is normalised
+/// twice: first by the cost of the clamped zero torque (an upper bound of the optimum), then,
+/// if the first optimum is much smaller, by that optimum, and solved again.
 pub fn solve(
     problem: &Problem,
     power: Option<&PowerLimit>,
@@ -53,67 +61,105 @@ pub fn solve(
             return Err(ClarabelError::IllFormed);
         }
     }
-    let s = TORQUE_SCALE;
-    let b = &problem.effectiveness;
-    let mut hessian = [[0.0; WHEELS]; WHEELS];
-    let mut linear = vec![0.0; WHEELS];
+    let mut start = [0.0; WHEELS];
     for i in 0..WHEELS {
-        for k in 0..WHEELS {
-            let mut h = 0.0;
-            for j in 0..2 {
-                let w2 = problem.demand_weight[j] * problem.demand_weight[j];
-                h += problem.xi * w2 * b[j][i] * b[j][k];
-            }
-            if i == k {
-                h += problem.cost[i] * problem.cost[i];
-            }
-            hessian[i][k] = 2.0 * h * s * s;
-        }
-        let mut g = 0.0;
-        for j in 0..2 {
-            let w2 = problem.demand_weight[j] * problem.demand_weight[j];
-            g += problem.xi * w2 * b[j][i] * problem.demand[j];
-        }
-        linear[i] = -2.0 * g * s;
+        start[i] = crate::kernels::fuzzy::clamp(0.0, problem.lower[i], problem.upper[i]);
     }
-    // Upper triangle of P, column by column.
-    let mut colptr = vec![0usize];
+    let initial_cost = problem.objective(&start);
+    let mut scale = if initial_cost > 0.0 {
+        initial_cost
+    } else {
+        1.0
+    };
+    let mut torque = solve_scaled(problem, power, scale)?;
+    let cost = problem.objective(&torque);
+    if cost > 0.0 && cost < 1e-3 * scale {
+        scale = cost;
+        if let Ok(refined) = solve_scaled(problem, power, scale) {
+            torque = refined;
+        }
+    }
+    Ok(torque)
+}
+
+/// One clarabel solve of `J(u) / cost_scale`.
+fn solve_scaled(
+    problem: &Problem,
+    power: Option<&PowerLimit>,
+    cost_scale: f64,
+) -> Result<[f64; WHEELS], ClarabelError> {
+    // Per-torque scale: the half-width of the box where it is finite, so every x_i is O(1).
+    let mut unit = [TORQUE_SCALE; WHEELS];
+    for i in 0..WHEELS {
+        let (lo, hi) = (problem.lower[i], problem.upper[i]);
+        if lo.is_finite() && hi.is_finite() {
+            let width = lo.abs().max(hi.abs());
+            if width > 1e-3 {
+                unit[i] = width;
+            } else {
+                unit[i] = 1e-3;
+            }
+        }
+    }
+    let (stacked, target) = problem.stacked();
+    // y = (A u − c) / σ with σ = √cost_scale, so ‖y‖² = J / cost_scale.
+    let sigma = libm::sqrt(cost_scale);
+    // Variables x = [u / unit (4), y (6)]; minimise ‖y‖² subject to A u − σ y = c.
+    let n = WHEELS + 6;
+    let mut colptr = vec![0usize; WHEELS + 1];
     let mut rowval = Vec::new();
     let mut nzval = Vec::new();
-    for k in 0..WHEELS {
-        for (i, row) in hessian.iter().enumerate().take(k + 1) {
-            rowval.push(i);
-            nzval.push(row[k]);
-        }
+    for k in WHEELS..n {
+        rowval.push(k);
+        nzval.push(2.0);
         colptr.push(rowval.len());
     }
-    let p = CscMatrix::new(WHEELS, WHEELS, colptr, rowval, nzval);
+    let p = CscMatrix::new(n, n, colptr, rowval, nzval);
+    let linear = vec![0.0; n];
 
-    // Constraint rows, stored densely then compressed by column.
-    let mut rows: Vec<[f64; WHEELS]> = Vec::new();
+    // Constraint rows, stored densely then compressed by column: 6 equalities, then bounds.
+    let mut rows: Vec<[f64; WHEELS + 6]> = Vec::new();
     let mut rhs = Vec::new();
+    for (r, row) in stacked.iter().enumerate() {
+        let mut dense = [0.0; WHEELS + 6];
+        for i in 0..WHEELS {
+            dense[i] = row[i] * unit[i] / sigma;
+        }
+        dense[WHEELS + r] = -1.0;
+        rows.push(dense);
+        rhs.push(target[r] / sigma);
+    }
     for i in 0..WHEELS {
         if problem.upper[i].is_finite() {
-            let mut row = [0.0; WHEELS];
+            let mut row = [0.0; WHEELS + 6];
             row[i] = 1.0;
             rows.push(row);
-            rhs.push(problem.upper[i] / s);
+            rhs.push(problem.upper[i] / unit[i]);
         }
         if problem.lower[i].is_finite() {
-            let mut row = [0.0; WHEELS];
+            let mut row = [0.0; WHEELS + 6];
             row[i] = -1.0;
             rows.push(row);
-            rhs.push(-problem.lower[i] / s);
+            rhs.push(-problem.lower[i] / unit[i]);
         }
     }
     if let Some(power) = power {
-        rows.push(power.omega);
-        rhs.push(power.limit / s);
+        let mut row = [0.0; WHEELS + 6];
+        let mut largest = 1e-9_f64;
+        for i in 0..WHEELS {
+            row[i] = power.omega[i] * unit[i];
+            largest = largest.max(row[i].abs());
+        }
+        for x in row.iter_mut() {
+            *x /= largest;
+        }
+        rows.push(row);
+        rhs.push(power.limit / largest);
     }
     let mut colptr = vec![0usize];
     let mut rowval = Vec::new();
     let mut nzval = Vec::new();
-    for k in 0..WHEELS {
+    for k in 0..n {
         for (r, row) in rows.iter().enumerate() {
             if row[k] != 0.0 {
                 rowval.push(r);
@@ -122,19 +168,16 @@ pub fn solve(
         }
         colptr.push(rowval.len());
     }
-    let a = CscMatrix::new(rows.len(), WHEELS, colptr, rowval, nzval);
-    let cones: Vec<SupportedConeT<f64>> = if rows.is_empty() {
-        Vec::new()
-    } else {
-        vec![NonnegativeConeT(rows.len())]
-    };
+    let a = CscMatrix::new(rows.len(), n, colptr, rowval, nzval);
+    let mut cones: Vec<SupportedConeT<f64>> = vec![ZeroConeT(6)];
+    if rows.len() > 6 {
+        cones.push(NonnegativeConeT(rows.len() - 6));
+    }
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .presolve_enable(false)
-        .tol_gap_abs(1e-12)
-        .tol_gap_rel(1e-12)
-        .tol_feas(1e-12)
-        .tol_ktratio(1e-10)
+        .tol_gap_abs(1e-10)
+        .tol_gap_rel(1e-10)
         .max_iter(200)
         .build()
         .map_err(|_| ClarabelError::Setup)?;
@@ -149,8 +192,8 @@ pub fn solve(
         _ => return Err(ClarabelError::NotSolved),
     }
     let mut torque = [0.0; WHEELS];
-    for (t, x) in torque.iter_mut().zip(solver.solution.x.iter()) {
-        *t = x * s;
+    for i in 0..WHEELS {
+        torque[i] = solver.solution.x.get(i).copied().unwrap_or(f64::NAN) * unit[i];
     }
     // Interior-point iterates sit a hair inside or outside the box: project onto it.
     for i in 0..WHEELS {

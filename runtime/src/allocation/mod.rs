@@ -303,9 +303,7 @@ impl Problem {
 
     /// `‖B u − v‖` in the units of v.
     pub fn residual(&self, u: &[f64; WHEELS]) -> f64 {
-        let bu = self.delivered(u);
-        let (ex, ez) = (bu[0] - self.demand[0], bu[1] - self.demand[1]);
-        libm::sqrt(ex * ex + ez * ez)
+        demand_residual(&self.effectiveness, &self.demand, u)
     }
 
     /// `‖Γu‖² + ξ‖W_v(Bu − v)‖²`.
@@ -341,7 +339,7 @@ impl Problem {
     }
 
     /// The stacked least-squares form of eq 17: `A = [√ξ W_v B; Γ]`, `c = [√ξ W_v v; 0]`.
-    fn stacked(&self) -> ([[f64; WHEELS]; 6], [f64; 6]) {
+    pub fn stacked(&self) -> ([[f64; WHEELS]; 6], [f64; 6]) {
         let root_xi = libm::sqrt(self.xi);
         let mut a = [[0.0; WHEELS]; 6];
         let mut c = [0.0; 6];
@@ -357,6 +355,21 @@ impl Problem {
         }
         (a, c)
     }
+}
+
+/// `‖B u − v‖` (N and N·m combined, as `Command::allocation_residual` reports it).
+pub fn demand_residual(
+    effectiveness: &[[f64; WHEELS]; 2],
+    demand: &[f64; 2],
+    u: &[f64; WHEELS],
+) -> f64 {
+    let mut error = [-demand[0], -demand[1]];
+    for j in 0..2 {
+        for i in 0..WHEELS {
+            error[j] += effectiveness[j][i] * u[i];
+        }
+    }
+    libm::sqrt(error[0] * error[0] + error[1] * error[1])
 }
 
 /// Which bound a torque sits on in the active set.

@@ -1,0 +1,229 @@
+//! Active set vs clarabel on seeded random allocation problems, bounds, warm start, W_v priority.
+
+use yawc_runtime::allocation::clarabel::{self, PowerLimit};
+use yawc_runtime::allocation::{
+    effectiveness, solve_active_set, ActiveSetState, Geometry, Problem, WHEELS,
+};
+
+/// splitmix64: a small, seeded, dependency-free generator for reproducible problems.
+struct Rng(u64);
+
+impl Rng {
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        let unit = (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        lo + (hi - lo) * unit
+    }
+    fn log_uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.uniform(lo.ln(), hi.ln()).exp()
+    }
+}
+
+/// A random problem in the range a passenger car's allocator sees (and somewhat beyond).
+fn random_problem(rng: &mut Rng) -> Problem {
+    let geometry = Geometry {
+        cg_to_front: rng.uniform(0.9, 1.6),
+        half_track: rng.uniform(0.6, 0.9),
+        wheel_radius: rng.uniform(0.25, 0.35),
+    };
+    let delta_f = rng.uniform(-0.5, 0.5);
+    let mut cost = [0.0; WHEELS];
+    let mut lower = [0.0; WHEELS];
+    let mut upper = [0.0; WHEELS];
+    for i in 0..WHEELS {
+        cost[i] = rng.log_uniform(1e-5, 1e-2);
+        let limit = rng.uniform(0.0, 400.0);
+        lower[i] = -limit;
+        upper[i] = limit;
+        // Some problems get asymmetric boxes that exclude zero (tests the clamped start).
+        if rng.uniform(0.0, 1.0) < 0.1 {
+            lower[i] = rng.uniform(-50.0, 50.0);
+            upper[i] = lower[i] + rng.uniform(0.0, 300.0);
+        }
+    }
+    Problem {
+        effectiveness: effectiveness(&geometry, delta_f),
+        demand: [rng.uniform(-6000.0, 6000.0), rng.uniform(-4000.0, 4000.0)],
+        cost,
+        demand_weight: [rng.log_uniform(0.1, 10.0), rng.log_uniform(0.1, 10.0)],
+        xi: rng.log_uniform(1e-4, 1.0),
+        lower,
+        upper,
+    }
+}
+
+fn within_bounds(problem: &Problem, u: &[f64; WHEELS]) -> bool {
+    (0..WHEELS).all(|i| u[i] >= problem.lower[i] && u[i] <= problem.upper[i] && u[i].is_finite())
+}
+
+#[test]
+fn active_set_matches_clarabel_on_ten_thousand_problems() {
+    let mut rng = Rng(0x5eed_a110c);
+    let mut warm = ActiveSetState::new();
+    let mut worst = 0.0_f64;
+    for n in 0..10_000 {
+        let problem = random_problem(&mut rng);
+        // Even problems start cold, odd ones warm from the previous (unrelated) solution.
+        let mut state = if n % 2 == 0 {
+            ActiveSetState::new()
+        } else {
+            warm
+        };
+        let solution = solve_active_set(&problem, &mut state, 100);
+        warm = state;
+        assert!(
+            solution.converged,
+            "problem {n} did not converge: {problem:?}"
+        );
+        assert!(
+            within_bounds(&problem, &solution.torque),
+            "problem {n}: {solution:?}"
+        );
+        let reference = clarabel::solve(&problem, None)
+            .unwrap_or_else(|e| panic!("problem {n}: clarabel {e}: {problem:?}"));
+        assert!(within_bounds(&problem, &reference));
+        let (j_as, j_cl) = (
+            problem.objective(&solution.torque),
+            problem.objective(&reference),
+        );
+        let relative = (j_as - j_cl).abs() / j_cl.abs().max(1e-12);
+        worst = worst.max(relative);
+        assert!(
+            relative <= 1e-6,
+            "problem {n}: active set {j_as} vs clarabel {j_cl} (rel {relative:e})\n{problem:?}"
+        );
+    }
+    eprintln!("worst relative objective difference: {worst:e}");
+}
+
+#[test]
+fn warm_start_from_the_solution_converges_in_one_step() {
+    let mut rng = Rng(7);
+    for _ in 0..200 {
+        let problem = random_problem(&mut rng);
+        let mut state = ActiveSetState::new();
+        let first = solve_active_set(&problem, &mut state, 100);
+        let again = solve_active_set(&problem, &mut state, 100);
+        assert!(again.converged && again.iterations <= first.iterations.max(1));
+        assert!(
+            again.iterations <= 2,
+            "warm restart took {} iterations",
+            again.iterations
+        );
+        for i in 0..WHEELS {
+            assert!(
+                (again.torque[i] - first.torque[i]).abs() <= 1e-9 * (1.0 + first.torque[i].abs())
+            );
+        }
+    }
+}
+
+#[test]
+fn iteration_limit_still_returns_admissible_torques() {
+    let mut rng = Rng(11);
+    for _ in 0..500 {
+        let problem = random_problem(&mut rng);
+        let mut state = ActiveSetState::new();
+        let solution = solve_active_set(&problem, &mut state, 1);
+        assert!(solution.iterations <= 1);
+        assert!(within_bounds(&problem, &solution.torque));
+    }
+}
+
+/// A demand far beyond what 4 × 100 N·m can deliver, on the paper's geometry.
+fn saturated(demand_weight: [f64; 2]) -> Problem {
+    let geometry = Geometry {
+        cg_to_front: 1.04,
+        half_track: 0.74,
+        wheel_radius: 0.3,
+    };
+    Problem {
+        effectiveness: effectiveness(&geometry, 0.0),
+        // Capacity: |F_x| ≤ 1333 N, |M_z| ≤ 987 N·m; together they cannot both be met.
+        demand: [1300.0, 900.0],
+        cost: [1e-4; WHEELS],
+        demand_weight,
+        xi: 1.0,
+        lower: [-100.0; WHEELS],
+        upper: [100.0; WHEELS],
+    }
+}
+
+#[test]
+fn infeasible_demand_degrades_by_demand_weight_priority() {
+    for (weights, yaw_first) in [([1.0, 100.0], true), ([100.0, 1.0], false)] {
+        let problem = saturated(weights);
+        let mut state = ActiveSetState::new();
+        let solution = solve_active_set(&problem, &mut state, 100);
+        assert!(solution.converged && within_bounds(&problem, &solution.torque));
+        let delivered = problem.delivered(&solution.torque);
+        let traction_shortfall = (problem.demand[0] - delivered[0]).abs() / problem.demand[0];
+        let yaw_shortfall = (problem.demand[1] - delivered[1]).abs() / problem.demand[1];
+        if yaw_first {
+            assert!(
+                yaw_shortfall < 0.01 && traction_shortfall > 0.3,
+                "{delivered:?}"
+            );
+        } else {
+            assert!(
+                traction_shortfall < 0.01 && yaw_shortfall > 0.3,
+                "{delivered:?}"
+            );
+        }
+        let reference = clarabel::solve(&problem, None).unwrap();
+        let (j_as, j_cl) = (
+            problem.objective(&solution.torque),
+            problem.objective(&reference),
+        );
+        assert!((j_as - j_cl).abs() <= 1e-6 * j_cl);
+    }
+}
+
+#[test]
+fn power_limit_caps_total_electric_power() {
+    let geometry = Geometry {
+        cg_to_front: 1.04,
+        half_track: 0.74,
+        wheel_radius: 0.3,
+    };
+    let problem = Problem {
+        effectiveness: effectiveness(&geometry, 0.05),
+        demand: [3000.0, 200.0],
+        cost: [1e-4; WHEELS],
+        demand_weight: [1.0, 1.0],
+        xi: 1.0,
+        lower: [-340.0; WHEELS],
+        upper: [340.0; WHEELS],
+    };
+    let omega = [55.0; WHEELS];
+    let unlimited = clarabel::solve(&problem, None).unwrap();
+    let unlimited_power: f64 = (0..WHEELS).map(|i| unlimited[i] * omega[i]).sum();
+    assert!(unlimited_power > 40_000.0, "{unlimited_power}");
+    let limit = PowerLimit {
+        limit: 30_000.0,
+        omega,
+    };
+    let capped = clarabel::solve(&problem, Some(&limit)).unwrap();
+    let power: f64 = (0..WHEELS).map(|i| capped[i] * omega[i]).sum();
+    assert!(
+        power <= 30_000.0 * (1.0 + 1e-6) && power > 29_000.0,
+        "{power}"
+    );
+    assert!(within_bounds(&problem, &capped));
+}
+
+#[test]
+fn ill_formed_problems_are_refused_not_solved() {
+    let mut problem = saturated([1.0, 1.0]);
+    problem.demand[0] = f64::NAN;
+    assert!(clarabel::solve(&problem, None).is_err());
+    let mut state = ActiveSetState::new();
+    let solution = solve_active_set(&problem, &mut state, 10);
+    assert!(!solution.converged && within_bounds(&problem, &solution.torque));
+}
