@@ -1,0 +1,334 @@
+//! Fuzzy inference kernels checked against values computed by hand (in the comments).
+
+use yawc_runtime::kernels::fuzzy::{
+    evaluate, scale_input, AndOp, Defuzzifier, FuzzySystem, Implication, MembershipFn, Scaling,
+};
+
+const UNIT: Scaling = Scaling {
+    range: [-1.0, 1.0],
+    universe: [-1.0, 1.0],
+};
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol
+}
+
+#[test]
+fn membership_functions_at_hand_picked_points() {
+    let tri = MembershipFn::Triangle {
+        a: -1.0,
+        b: 0.0,
+        c: 2.0,
+    };
+    assert_eq!(tri.degree(-1.0), 0.0);
+    assert_eq!(tri.degree(-0.5), 0.5);
+    assert_eq!(tri.degree(0.0), 1.0);
+    assert_eq!(tri.degree(1.5), 0.25);
+    assert_eq!(tri.degree(2.5), 0.0);
+    let trap = MembershipFn::Trapezoid {
+        a: 0.0,
+        b: 1.0,
+        c: 2.0,
+        d: 4.0,
+    };
+    assert_eq!(trap.degree(0.25), 0.25);
+    assert_eq!(trap.degree(1.5), 1.0);
+    assert_eq!(trap.degree(3.0), 0.5);
+    assert_eq!(trap.degree(4.5), 0.0);
+    let gauss = MembershipFn::Gaussian {
+        mean: 1.0,
+        sigma: 0.5,
+    };
+    // exp(−(0.5)² / (2 · 0.25)) = exp(−0.5).
+    assert!(close(gauss.degree(1.5), (-0.5f64).exp(), 1e-15));
+    assert_eq!(gauss.degree(1.0), 1.0);
+    let left = MembershipFn::ShoulderLeft { a: -0.5, b: 0.5 };
+    let right = MembershipFn::ShoulderRight { a: -0.5, b: 0.5 };
+    assert_eq!(left.degree(-3.0), 1.0);
+    assert_eq!(left.degree(0.25), 0.25);
+    assert_eq!(left.degree(0.5), 0.0);
+    assert_eq!(right.degree(-0.5), 0.0);
+    assert_eq!(right.degree(0.25), 0.75);
+    assert_eq!(right.degree(7.0), 1.0);
+    // Degenerate triangle (a = b): a left shoulder inside [a, c].
+    let steep = MembershipFn::Triangle {
+        a: 0.0,
+        b: 0.0,
+        c: 1.0,
+    };
+    assert_eq!(steep.degree(0.0), 1.0);
+    assert_eq!(steep.degree(0.5), 0.5);
+}
+
+#[test]
+fn centres_for_weighted_average() {
+    assert_eq!(
+        MembershipFn::Trapezoid {
+            a: 0.0,
+            b: 1.0,
+            c: 3.0,
+            d: 4.0
+        }
+        .centre(),
+        2.0
+    );
+    assert_eq!(
+        MembershipFn::ShoulderLeft { a: -1.0, b: 0.0 }.centre(),
+        -1.0
+    );
+    assert_eq!(MembershipFn::ShoulderRight { a: 0.0, b: 1.0 }.centre(), 1.0);
+}
+
+/// One input `x` with term A = triangle(−1, 0, 1); output on [0, 2] with T = triangle(0, 0, 2),
+/// mapped onto the physical range [0, 20]; the single rule `x is A → T`.
+fn single_rule<'a>(
+    implication: Implication,
+    input_terms: &'a [MembershipFn],
+    output_terms: &'a [MembershipFn],
+) -> FuzzySystem<'a> {
+    FuzzySystem {
+        inputs: &[UNIT],
+        input_terms,
+        output: Scaling {
+            range: [0.0, 20.0],
+            universe: [0.0, 2.0],
+        },
+        output_terms,
+        antecedents: &[0],
+        consequents: &[0],
+        and: AndOp::Min,
+        implication,
+        defuzzifier: Defuzzifier::Centroid { resolution: 100 },
+    }
+}
+
+const A: [MembershipFn; 1] = [MembershipFn::Triangle {
+    a: -1.0,
+    b: 0.0,
+    c: 1.0,
+}];
+const T: [MembershipFn; 1] = [MembershipFn::Triangle {
+    a: 0.0,
+    b: 0.0,
+    c: 2.0,
+}];
+
+#[test]
+fn single_rule_centroid_with_product_implication() {
+    // x = 0.5 fires A with 0.5. Product: the set is 0.5 (1 − y/2) on [0, 2]. The midpoint rule
+    // (h = 0.02) is exact for the linear area (0.5) and, for the quadratic moment
+    // 0.5 (y − y²/2), gives ∫ − (h²/24)(f'(2) − f'(0)) = 0.5 (2/3 + h²/12). Centroid:
+    // 2/3 + h²/12, times 10 onto the range.
+    let system = single_rule(Implication::Product, &A, &T);
+    let mut activation = [0.0; 1];
+    let out = evaluate(&system, &[0.5], &mut activation);
+    let h = 0.02;
+    let expected = 10.0 * (2.0 / 3.0 + h * h / 12.0);
+    assert!(close(out, expected, 1e-12), "{out} vs {expected}");
+    assert_eq!(activation[0], 0.5);
+}
+
+#[test]
+fn single_rule_centroid_with_min_implication() {
+    // Min: the set is 0.5 on [0, 1] and 1 − y/2 on [1, 2] (the kink at y = 1 falls on a cell
+    // boundary). Area 0.5 + 0.25 = 0.75 (exact); moment 0.25 + (1/3 + h²/24). Centroid:
+    // (7/12 + h²/24) / 0.75.
+    let system = single_rule(Implication::Min, &A, &T);
+    let mut activation = [0.0; 1];
+    let out = evaluate(&system, &[0.5], &mut activation);
+    let h = 0.02;
+    let expected = 10.0 * (7.0 / 12.0 + h * h / 24.0) / 0.75;
+    assert!(close(out, expected, 1e-12), "{out} vs {expected}");
+}
+
+#[test]
+fn no_rule_fires_gives_the_universe_centre() {
+    // x = 1 is outside A's support: the output is the centre of [0, 2] mapped to 10.
+    let system = single_rule(Implication::Min, &A, &T);
+    let mut activation = [0.0; 1];
+    assert_eq!(evaluate(&system, &[1.0], &mut activation), 10.0);
+    let weighted = FuzzySystem {
+        defuzzifier: Defuzzifier::WeightedAverage,
+        ..system
+    };
+    assert_eq!(evaluate(&weighted, &[-3.0], &mut activation), 10.0);
+}
+
+/// Input e on [−1, 1] with N = left shoulder(−1, 1), P = right shoulder(−1, 1); output on
+/// [−1, 1] with NB = triangle(−1, −1, 0) (centre −1) and PB = triangle(0, 1, 1) (centre 1).
+const E_TERMS: [MembershipFn; 2] = [
+    MembershipFn::ShoulderLeft { a: -1.0, b: 1.0 },
+    MembershipFn::ShoulderRight { a: -1.0, b: 1.0 },
+];
+const OUT_TERMS: [MembershipFn; 2] = [
+    MembershipFn::Triangle {
+        a: -1.0,
+        b: -1.0,
+        c: 0.0,
+    },
+    MembershipFn::Triangle {
+        a: 0.0,
+        b: 1.0,
+        c: 1.0,
+    },
+];
+
+#[test]
+fn two_overlapping_rules_weighted_average() {
+    // e = 0.4: N = 0.6 / 2 = 0.3, P = 1.4 / 2 = 0.7. Rules N → NB, P → PB.
+    // (0.3 · (−1) + 0.7 · 1) / 1.0 = 0.4.
+    let system = FuzzySystem {
+        inputs: &[UNIT],
+        input_terms: &E_TERMS,
+        output: UNIT,
+        output_terms: &OUT_TERMS,
+        antecedents: &[0, 1],
+        consequents: &[0, 1],
+        and: AndOp::Min,
+        implication: Implication::Min,
+        defuzzifier: Defuzzifier::WeightedAverage,
+    };
+    let mut activation = [0.0; 2];
+    let out = evaluate(&system, &[0.4], &mut activation);
+    assert!(close(out, 0.4, 1e-15), "{out}");
+    assert!(close(activation[0], 0.3, 1e-15) && close(activation[1], 0.7, 1e-15));
+}
+
+#[test]
+fn two_overlapping_rules_centroid_is_pulled_towards_the_stronger() {
+    // Same rules, centroid. Product implication: 0.3·NB + 0.7·PB pieces, max-aggregated; the
+    // sets do not overlap (NB on [−1, 0], PB on [0, 1]), so area = 0.3·½ + 0.7·½ = 0.5 and
+    // moment = 0.3·(−1/3) + 0.7·(1/3) (each triangle's first moment is ±1/3), both exact under
+    // the midpoint rule only up to h²: NB's moment ∫(−1..0) y(−y) dy, f = −y², f' = −2y,
+    // correction −(h²/24)(f'(0) − f'(−1)) = −(h²/24)(0 − 2) = +h²/12 per unit strength;
+    // PB's f = y², f'(1) − f'(0) = 2, correction −h²/12. Moment = 0.4/3 + (0.3 − 0.7)·h²/12.
+    let system = FuzzySystem {
+        inputs: &[UNIT],
+        input_terms: &E_TERMS,
+        output: UNIT,
+        output_terms: &OUT_TERMS,
+        antecedents: &[0, 1],
+        consequents: &[0, 1],
+        and: AndOp::Min,
+        implication: Implication::Product,
+        defuzzifier: Defuzzifier::Centroid { resolution: 100 },
+    };
+    let mut activation = [0.0; 2];
+    let out = evaluate(&system, &[0.4], &mut activation);
+    let h = 0.02;
+    let expected = (0.4 / 3.0 + (0.3 - 0.7) * h * h / 12.0) / 0.5;
+    assert!(close(out, expected, 1e-12), "{out} vs {expected}");
+}
+
+#[test]
+fn and_operator_min_and_product_on_two_inputs() {
+    // Inputs e = 0.4 (N 0.3, P 0.7) and ec = −0.2 with P = right shoulder(−1, 1) → 0.4.
+    // Rules: (e P, ec P) → PB and (e N, ec P) → NB.
+    // Min: w = 0.4, 0.3 → (0.4 − 0.3) / 0.7 = 1/7. Product: 0.28, 0.12 → 0.16 / 0.4 = 0.4.
+    let input_terms = [
+        E_TERMS[0],
+        E_TERMS[1],
+        MembershipFn::ShoulderRight { a: -1.0, b: 1.0 },
+    ];
+    let mut system = FuzzySystem {
+        inputs: &[UNIT, UNIT],
+        input_terms: &input_terms,
+        output: UNIT,
+        output_terms: &OUT_TERMS,
+        antecedents: &[1, 2, 0, 2],
+        consequents: &[1, 0],
+        and: AndOp::Min,
+        implication: Implication::Min,
+        defuzzifier: Defuzzifier::WeightedAverage,
+    };
+    let mut activation = [0.0; 2];
+    let out = evaluate(&system, &[0.4, -0.2], &mut activation);
+    assert!(close(out, 1.0 / 7.0, 1e-15), "{out}");
+    system.and = AndOp::Product;
+    let out = evaluate(&system, &[0.4, -0.2], &mut activation);
+    assert!(close(out, 0.4, 1e-15), "{out}");
+}
+
+#[test]
+fn inputs_are_scaled_then_clamped_to_the_universe() {
+    // Physical ±0.1 rad onto the universe ±3: 0.05 → 1.5; 0.5 and +∞ clamp to 3.
+    let scaling = Scaling {
+        range: [-0.1, 0.1],
+        universe: [-3.0, 3.0],
+    };
+    assert!(close(scale_input(0.05, &scaling), 1.5, 1e-14));
+    assert_eq!(scale_input(0.5, &scaling), 3.0);
+    assert_eq!(scale_input(f64::INFINITY, &scaling), 3.0);
+    assert_eq!(scale_input(-1e9, &scaling), -3.0);
+    assert!(scale_input(f64::NAN, &scaling).is_nan());
+
+    // In a system, an input beyond the universe behaves exactly like the universe edge.
+    let input_terms = [
+        MembershipFn::ShoulderRight { a: 0.0, b: 3.0 },
+        MembershipFn::ShoulderLeft { a: 0.0, b: 3.0 },
+    ];
+    let system = FuzzySystem {
+        inputs: &[scaling],
+        input_terms: &input_terms,
+        output: UNIT,
+        output_terms: &OUT_TERMS,
+        antecedents: &[0, 1],
+        consequents: &[1, 0],
+        and: AndOp::Min,
+        implication: Implication::Min,
+        defuzzifier: Defuzzifier::Centroid { resolution: 50 },
+    };
+    let mut activation = [0.0; 2];
+    let edge = evaluate(&system, &[0.1], &mut activation);
+    let beyond = evaluate(&system, &[0.7], &mut activation);
+    assert_eq!(edge, beyond);
+    // At the edge only the right shoulder fires (1.0) → PB alone: centroid of the triangle
+    // (0, 1, 1) is 2/3 (midpoint-rule value close to it).
+    assert!(close(edge, 2.0 / 3.0, 1e-3), "{edge}");
+    assert!(evaluate(&system, &[f64::NAN], &mut activation).is_nan());
+}
+
+#[test]
+fn symmetric_set_has_its_centroid_in_the_middle() {
+    let terms = [MembershipFn::Gaussian {
+        mean: 0.0,
+        sigma: 0.3,
+    }];
+    let system = FuzzySystem {
+        inputs: &[UNIT],
+        input_terms: &E_TERMS,
+        output: Scaling {
+            range: [0.6, 1.4],
+            universe: [-1.0, 1.0],
+        },
+        output_terms: &terms,
+        antecedents: &[1],
+        consequents: &[0],
+        and: AndOp::Min,
+        implication: Implication::Min,
+        defuzzifier: Defuzzifier::Centroid { resolution: 100 },
+    };
+    let mut activation = [0.0; 1];
+    let out = evaluate(&system, &[0.0], &mut activation);
+    assert!(close(out, 1.0, 1e-12), "{out}");
+}
+
+#[test]
+fn malformed_indices_count_as_no_membership() {
+    let system = FuzzySystem {
+        inputs: &[UNIT],
+        input_terms: &E_TERMS,
+        output: UNIT,
+        output_terms: &OUT_TERMS,
+        antecedents: &[9, 1],
+        consequents: &[0, 7],
+        and: AndOp::Min,
+        implication: Implication::Min,
+        defuzzifier: Defuzzifier::WeightedAverage,
+    };
+    let mut activation = [0.0; 2];
+    // Rule 1 has a bad antecedent (zero strength), rule 2 a bad consequent (ignored).
+    assert_eq!(evaluate(&system, &[0.4], &mut activation), 0.0);
+    let mut too_small: [f64; 0] = [];
+    assert!(evaluate(&system, &[0.4], &mut too_small).is_finite());
+}

@@ -1,0 +1,132 @@
+//! PID (anti-windup, filtered derivative), schedules, the expression maths and the reference.
+
+use yawc_runtime::kernels::math;
+use yawc_runtime::kernels::pid::{
+    pid_output, tuned_gains, DerivativeFilter, Integrator, Pid, PidGains,
+};
+use yawc_runtime::kernels::reference::{desired, BicycleParams};
+use yawc_runtime::kernels::schedule::Schedule;
+
+#[test]
+fn integrator_clamps_for_anti_windup() {
+    let mut integrator = Integrator::new();
+    for _ in 0..100 {
+        integrator.update(1.0, 0.1, 2.0);
+    }
+    assert_eq!(integrator.value, 2.0);
+    // Unwinds immediately once the error changes sign.
+    assert!((integrator.update(-1.0, 0.1, 2.0) - 1.9).abs() < 1e-15);
+}
+
+#[test]
+fn derivative_filter_first_order_response() {
+    // A unit ramp x = t: raw rate 1 from the second sample; with tau = dt the filter gain is ½,
+    // so the rate goes 0, ½, ¾, 7/8, …
+    let mut filter = DerivativeFilter::new();
+    let dt = 0.01;
+    let expected = [0.0, 0.5, 0.75, 0.875];
+    for (k, want) in expected.iter().enumerate() {
+        let rate = filter.update(k as f64 * dt, dt, dt);
+        assert!((rate - want).abs() < 1e-12, "step {k}: {rate}");
+    }
+    // tau = 0: the raw backward difference.
+    let mut raw = DerivativeFilter::new();
+    raw.update(1.0, 0.5, 0.0);
+    assert_eq!(raw.update(2.0, 0.5, 0.0), 2.0);
+    // dt = 0 never divides.
+    assert_eq!(raw.update(5.0, 0.0, 0.0), 0.0);
+}
+
+#[test]
+fn pid_step_sums_the_three_terms_and_clamps() {
+    let gains = PidGains {
+        kp: 2.0,
+        ki: 10.0,
+        kd: 0.5,
+        integrator_limit: f64::INFINITY,
+        derivative_filter: 0.0,
+        output_limit: 100.0,
+    };
+    let mut pid = Pid::new();
+    // Step 1: e = 1, I = 0.1, rate 0 → 2 + 1 = 3.
+    assert!((pid.step(&gains, 1.0, 0.1) - 3.0).abs() < 1e-12);
+    // Step 2: e = 2, I = 0.3, rate 10 → 4 + 3 + 5 = 12.
+    assert!((pid.step(&gains, 2.0, 0.1) - 12.0).abs() < 1e-12);
+    // A huge error saturates at the output limit.
+    assert_eq!(pid.step(&gains, 1e6, 0.1), 100.0);
+    assert_eq!(pid_output(1.0, 0.0, 0.0, -1e9, 0.0, 0.0, 5.0), -5.0);
+}
+
+#[test]
+fn fuzzy_pid_gains_add_the_corrections() {
+    let base = PidGains {
+        kp: 1000.0,
+        ki: 50.0,
+        kd: 10.0,
+        integrator_limit: 1.0,
+        derivative_filter: 0.01,
+        output_limit: f64::INFINITY,
+    };
+    assert_eq!(tuned_gains(&base, 100.0, -5.0, 2.5), (1100.0, 45.0, 12.5));
+}
+
+#[test]
+fn schedule_interpolates_and_clamps() {
+    // B1(μ): 0.2 → 0.15, 0.75 → 0.05.
+    let b1 = Schedule {
+        breakpoints: &[0.2, 0.75],
+        values: &[0.15, 0.05],
+        width: 1,
+    };
+    assert_eq!(b1.eval(0, 0.1), 0.15);
+    assert_eq!(b1.eval(0, 0.9), 0.05);
+    assert!((b1.eval(0, 0.475) - 0.1).abs() < 1e-15);
+    assert!(b1.eval(0, f64::NAN).is_nan());
+    assert!(b1.eval(1, 0.5).is_nan());
+    // A width-2 schedule (W_v): components interpolate independently.
+    let wv = Schedule {
+        breakpoints: &[0.2, 0.5, 0.8],
+        values: &[1.0, 100.0, 1.0, 10.0, 1.0, 1.0],
+        width: 2,
+    };
+    assert!((wv.eval(1, 0.35) - 55.0).abs() < 1e-12);
+    assert_eq!(wv.eval(0, 0.35), 1.0);
+    assert!((wv.eval(1, 0.65) - 5.5).abs() < 1e-12);
+    let empty = Schedule {
+        breakpoints: &[],
+        values: &[],
+        width: 1,
+    };
+    assert!(empty.eval(0, 1.0).is_nan());
+}
+
+#[test]
+fn expression_functions_propagate_nan() {
+    assert_eq!(math::min(1.0, 2.0), 1.0);
+    assert!(math::min(f64::NAN, 2.0).is_nan() && math::max(2.0, f64::NAN).is_nan());
+    assert_eq!(math::sgn(-0.0), 0.0);
+    assert_eq!(math::sgn(-3.0), -1.0);
+    assert!(math::sgn(f64::NAN).is_nan());
+    assert_eq!(math::clamp(5.0, -1.0, 1.0), 1.0);
+    assert!(math::clamp(0.0, f64::NAN, 1.0).is_nan());
+    assert_eq!(math::pow(2.0, 10.0), 1024.0);
+}
+
+#[test]
+fn desired_values_follow_eq_6() {
+    let car = BicycleParams {
+        mass: 1411.0,
+        cg_to_front: 1.04,
+        cg_to_rear: 1.56,
+        cornering_stiffness_front: 110_000.0,
+        cornering_stiffness_rear: 95_000.0,
+    };
+    let vx = 60.0 / 3.6;
+    let (unlimited, _) = car.steady_state(vx, 0.05);
+    let (yaw, sideslip) = desired(&car, vx, 0.05, 0.1, f64::INFINITY);
+    assert!(unlimited > 0.1);
+    assert_eq!(yaw, 0.1);
+    assert_eq!(sideslip, car.steady_state(vx, 0.05).1.abs());
+    let (yaw, _) = desired(&car, vx, -0.05, 0.1, f64::INFINITY);
+    assert_eq!(yaw, -0.1);
+}
