@@ -2,7 +2,14 @@
 
 use std::process::ExitCode;
 
+use yawc_runtime::sim;
+
+/// Print `NAME  SUMMARY` for every built-in scenario, names padded to one column.
 pub fn run() -> ExitCode {
-    eprintln!("error: `yawc scenarios` is not built yet");
-    ExitCode::from(1)
+    let specs = sim::scenarios();
+    let width = specs.iter().map(|spec| spec.name.len()).max().unwrap_or(0);
+    for spec in specs {
+        println!("{:width$}  {}", spec.name, spec.summary);
+    }
+    ExitCode::SUCCESS
 }

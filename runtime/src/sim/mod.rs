@@ -1,1 +1,341 @@
 //! The vehicle simulator: a 7-DOF in-wheel-motor EV plant, roads, courses, driver, scenarios, metrics.
+//!
+//! It stands in for the paper's CarSim: a planar body (v_x, v_y, γ, x, y, ψ) with four wheel
+//! spins ([`plant`]), combined-slip Magic Formula tyres ([`tyre`]), in-wheel motors with the
+//! Table 3 envelope ([`motor`]), μ per wheel from its position ([`road`]), the ISO 3888-1 course
+//! ([`course`]), a preview driver ([`driver`]) and the built-in manoeuvres ([`scenario`]). It
+//! drives any [`Controller`] at a fixed control period and grades the run ([`metrics`]).
+//!
+//! # One control period
+//!
+//! At t_k: the μ under each wheel is read from the road at the contact points, the wheel loads
+//! follow from the accelerations of the previous period, the [`Sensors`] are assembled and the
+//! controller is called; its torques go through the motor envelope and lag, the driver updates
+//! the steer angle, and the plant integrates over the period (RK4, inputs held). The sample of
+//! t_k records the state at t_k, what the controller saw and returned, and the tyre forces at
+//! t_k under the applied inputs. Stepping never allocates ([`Simulation::step`]); [`run`]
+//! preallocates its trace.
+//!
+//! ```
+//! use yawc_runtime::sim::{self, Overrides};
+//! use yawc_runtime::{Command, Controller, Sensors};
+//!
+//! /// Equal torque split, no yaw control: holds speed with a proportional law.
+//! struct Cruise;
+//! impl Controller for Cruise {
+//!     fn reset(&mut self) {}
+//!     fn step(&mut self, s: &Sensors, _dt: f64) -> Command {
+//!         let torque = 1411.0 * 2.0 * (s.vx_des - s.vx) * 0.3 / 4.0 + 15.0;
+//!         Command { torque: [torque; 4], ..Command::default() }
+//!     }
+//! }
+//!
+//! let scenario = sim::scenario("dlc-dry", &Overrides::default()).unwrap();
+//! let run = sim::run(&scenario, &mut Cruise);
+//! assert!(run.metrics.completed);
+//! ```
+
+pub mod course;
+pub mod driver;
+pub mod metrics;
+pub mod motor;
+pub mod plant;
+pub mod plot;
+pub mod record;
+pub mod road;
+pub mod scenario;
+pub mod tyre;
+
+pub use course::{Course, DoubleLaneChange, LaneSection};
+pub use driver::{Driver, DriverParams, Steering};
+pub use metrics::{Metrics, MetricsAccumulator};
+pub use motor::{MotorParams, Motors};
+pub use plant::{Plant, PlantInput, PlantParams, PlantRate, PlantState, WheelOutputs, GRAVITY};
+pub use plot::{write_plots, PlotError};
+pub use record::{summary_json, write_csv, write_csv_to, write_json, Sample, Trace, CSV_COLUMNS};
+pub use road::{Patch, Road};
+pub use scenario::{
+    scenario, scenarios, End, Overrides, Scenario, ScenarioError, ScenarioSpec, SpeedProfile,
+};
+pub use tyre::{MagicFormula, Tyre, TyreForce};
+
+use crate::kernels::reference::{limited, paper_limits, BicycleParams};
+use crate::{Command, Controller, Sensors};
+
+/// Sideslip beyond which a run is abandoned as spun out (rad): 90°.
+pub const SPIN_OUT_SIDESLIP: f64 = core::f64::consts::FRAC_PI_2;
+
+/// A finished run: every sample and the metrics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    /// One sample per control period.
+    pub trace: Trace,
+    /// The grading.
+    pub metrics: Metrics,
+}
+
+/// A scenario being simulated, one control period per [`Simulation::step`].
+#[derive(Clone, Debug)]
+pub struct Simulation<'a> {
+    scenario: &'a Scenario,
+    plant: Plant,
+    bicycle: BicycleParams,
+    state: PlantState,
+    motors: Motors,
+    driver: Driver,
+    time: f64,
+    steps: usize,
+    max_steps: usize,
+    /// Body-frame accelerations and sideslip rate over the last period.
+    ax: f64,
+    ay: f64,
+    beta_dot: f64,
+    metrics: MetricsAccumulator,
+    finished: bool,
+    reached_end: bool,
+}
+
+impl<'a> Simulation<'a> {
+    /// Start `scenario`: the car at the origin heading +x at the scenario speed, wheels rolling
+    /// freely, steer straight, motors idle.
+    pub fn new(scenario: &'a Scenario) -> Self {
+        let plant = Plant::new(scenario.plant);
+        Simulation {
+            scenario,
+            plant,
+            bicycle: scenario.plant.bicycle(),
+            state: PlantState::rolling(scenario.speed, scenario.plant.wheel_radius),
+            motors: Motors::default(),
+            driver: Driver::default(),
+            time: 0.0,
+            steps: 0,
+            max_steps: scenario.max_steps(),
+            ax: 0.0,
+            ay: 0.0,
+            beta_dot: 0.0,
+            metrics: MetricsAccumulator::default(),
+            finished: scenario.max_steps() == 0,
+            reached_end: false,
+        }
+    }
+
+    /// Start from an explicit plant state instead of the scenario's rolling start.
+    pub fn with_state(scenario: &'a Scenario, state: PlantState) -> Self {
+        Simulation {
+            state,
+            ..Simulation::new(scenario)
+        }
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        self.scenario
+    }
+
+    /// The plant state at the present time.
+    pub fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    /// The present time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The delivered motor torques (N·m).
+    pub fn motor_torque(&self) -> [f64; 4] {
+        self.motors.torque
+    }
+
+    /// Whether the run is over (end reached, time out, spun out or non-finite).
+    pub fn is_finished(&self) -> bool {
+        self.finished
+    }
+
+    /// The metrics of the periods simulated so far.
+    pub fn metrics(&self) -> Metrics {
+        self.metrics.finish(self.reached_end)
+    }
+
+    /// μ under each wheel at the present contact points.
+    pub fn wheel_mu(&self) -> [f64; 4] {
+        let (sin_psi, cos_psi) = (libm::sin(self.state.heading), libm::cos(self.state.heading));
+        let mut mu = [0.0; 4];
+        for (m, (xi, yi)) in mu.iter_mut().zip(self.scenario.plant.wheel_positions()) {
+            let x = self.state.x + xi * cos_psi - yi * sin_psi;
+            let y = self.state.y + xi * sin_psi + yi * cos_psi;
+            *m = self.scenario.road.mu_at(x, y, &self.scenario.course);
+        }
+        mu
+    }
+
+    /// What the controller would receive now.
+    pub fn sensors(&self) -> Sensors {
+        let s = &self.state;
+        let (_, alpha) = self.plant.slips(s, self.driver.delta_f);
+        Sensors {
+            vx: s.vx,
+            vy: s.vy,
+            yaw_rate: s.yaw_rate,
+            beta: sideslip(s.vx, s.vy),
+            beta_dot: self.beta_dot,
+            ax: self.ax,
+            ay: self.ay,
+            delta_f: self.driver.delta_f,
+            vx_des: self.scenario.speed_demand(self.time),
+            fz: self.plant.wheel_loads(self.ax, self.ay),
+            mu: self.wheel_mu(),
+            omega: s.omega,
+            alpha,
+        }
+    }
+
+    fn outside_lanes(&self) -> bool {
+        let s = &self.state;
+        let (sin_psi, cos_psi) = (libm::sin(s.heading), libm::cos(s.heading));
+        self.scenario.plant.body_corners().iter().any(|(xi, yi)| {
+            let x = s.x + xi * cos_psi - yi * sin_psi;
+            let y = s.y + xi * sin_psi + yi * cos_psi;
+            self.scenario.course.outside_lanes(x, y)
+        })
+    }
+
+    /// One control period: sense, call `controller`, actuate, integrate. Returns the sample of
+    /// the period's start. After the run has finished it returns the last state unchanged.
+    pub fn step<C: Controller + ?Sized>(&mut self, controller: &mut C) -> Sample {
+        let dt = self.scenario.control_period;
+        let sensors = self.sensors();
+        if self.finished {
+            return self.sample(&sensors, &Command::default(), &WheelOutputs::default());
+        }
+        let mut command = controller.step(&sensors, dt);
+        for torque in command.torque.iter_mut() {
+            if !torque.is_finite() {
+                *torque = 0.0;
+            }
+        }
+        let params = &self.scenario.plant;
+        self.motors
+            .update(&params.motor, &command.torque, &self.state.omega, dt);
+        let delta_f = self.driver.update(
+            &self.scenario.steering,
+            &self.scenario.course,
+            &self.state,
+            self.time,
+            dt,
+        );
+        let input = PlantInput {
+            delta_f,
+            torque: self.motors.torque,
+            mu: sensors.mu,
+            fz: sensors.fz,
+        };
+        let substeps = self.scenario.plant_substeps.max(1);
+        let h = dt / f64::from(substeps);
+        let start = self.state;
+        let mut outputs = WheelOutputs::default();
+        let mut state = start;
+        for i in 0..substeps {
+            let (next, _, wheel) = self.plant.rk4_step(&state, &input, h);
+            if i == 0 {
+                outputs = wheel;
+            }
+            state = next;
+        }
+        let sample = self.sample(&sensors, &command, &outputs);
+        let graded = {
+            let (x0, x1) = self.scenario.course.graded_span();
+            sample.x >= x0 && sample.x <= x1
+        };
+        self.metrics.observe(&sample, dt, graded);
+
+        // Accelerations over the period, at its midpoint: a_x = v̇_x − γ v_y, a_y = v̇_y + γ v_x.
+        let vx_dot = (state.vx - start.vx) / dt;
+        let vy_dot = (state.vy - start.vy) / dt;
+        let vx_mid = 0.5 * (state.vx + start.vx);
+        let vy_mid = 0.5 * (state.vy + start.vy);
+        let yaw_mid = 0.5 * (state.yaw_rate + start.yaw_rate);
+        self.ax = vx_dot - yaw_mid * vy_mid;
+        self.ay = vy_dot + yaw_mid * vx_mid;
+        let speed_squared = (vx_mid * vx_mid + vy_mid * vy_mid).max(0.25);
+        self.beta_dot = (vx_mid * vy_dot - vy_mid * vx_dot) / speed_squared;
+        self.state = state;
+        self.time = (self.steps + 1) as f64 * dt;
+        self.steps += 1;
+
+        self.reached_end = match self.scenario.end {
+            End::Distance(x) => self.state.x >= x,
+            End::Time(t) => self.time >= t - 0.5 * dt,
+        };
+        let sideslip_now = sideslip(self.state.vx, self.state.vy);
+        let healthy = self.state.is_finite()
+            && sideslip_now.abs() < SPIN_OUT_SIDESLIP
+            && self.ax.is_finite()
+            && self.ay.is_finite();
+        let spun_out = !healthy;
+        if spun_out {
+            self.state = start;
+        }
+        self.finished = self.reached_end || spun_out || self.steps >= self.max_steps;
+        sample
+    }
+
+    fn sample(&self, sensors: &Sensors, command: &Command, outputs: &WheelOutputs) -> Sample {
+        let s = &self.state;
+        let mu_mean = 0.25 * sensors.mu.iter().sum::<f64>();
+        let (yaw_rate_intent, sideslip_intent) =
+            self.bicycle.steady_state(sensors.vx, sensors.delta_f);
+        let (yaw_rate_limit, sideslip_limit) = paper_limits(mu_mean, sensors.vx);
+        let mut fx = [0.0; 4];
+        let mut fy = [0.0; 4];
+        for i in 0..4 {
+            fx[i] = outputs.force[i].fx;
+            fy[i] = outputs.force[i].fy;
+        }
+        Sample {
+            time: self.time,
+            x: s.x,
+            y: s.y,
+            heading: s.heading,
+            sensors: *sensors,
+            command: *command,
+            torque: self.motors.torque,
+            steer_applied: self.driver.delta_f,
+            kappa: outputs.kappa,
+            fx,
+            fy,
+            direct_yaw_moment: outputs.direct_yaw_moment,
+            mu_mean,
+            yaw_rate_ref: limited(yaw_rate_intent, yaw_rate_limit, sensors.delta_f),
+            sideslip_ref: limited(sideslip_intent, sideslip_limit, sensors.delta_f),
+            yaw_rate_intent,
+            sideslip_intent,
+            path_offset: self.scenario.course.centre_offset(s.x, s.y).unwrap_or(0.0),
+            preview_error: self.driver.preview_error,
+            outside_lanes: self.outside_lanes(),
+            outside_stability_region: metrics::outside_stability_region(
+                sensors.beta,
+                sensors.beta_dot,
+            ),
+        }
+    }
+}
+
+/// Sideslip angle β = atan(v_y / v_x), regularised at standstill.
+fn sideslip(vx: f64, vy: f64) -> f64 {
+    libm::atan2(vy, vx.abs().max(0.5))
+}
+
+/// Run the whole manoeuvre with `controller` (reset first) and grade it.
+pub fn run<C: Controller + ?Sized>(scenario: &Scenario, controller: &mut C) -> Run {
+    controller.reset();
+    let mut simulation = Simulation::new(scenario);
+    let mut samples = Vec::with_capacity(scenario.max_steps());
+    while !simulation.is_finished() {
+        samples.push(simulation.step(controller));
+    }
+    Run {
+        trace: Trace { samples },
+        metrics: simulation.metrics(),
+    }
+}

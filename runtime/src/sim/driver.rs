@@ -1,0 +1,176 @@
+//! The driver: a single-point preview steering model following the course centre line, with lag and limits.
+//!
+//! The driver looks `T_p` seconds ahead along the car's velocity vector (heading plus sideslip),
+//! to the point `P = (x, y) + v T_p (cos(ψ + β), sin(ψ + β))`, and measures the lateral offset
+//! `e` of the centre line from P. The curvature that would close `e` at the preview distance
+//! `L = v T_p` is `κ = 2 e / L²` (the arc through the car and the target point tangent to the
+//! velocity), and the driver's internal model of the car turns it into a steer angle with the
+//! plant's own steady-state gain, `δ* = κ l (1 + A v²)` (A the stability factor of eq 4). The
+//! front wheels follow δ* through a first-order lag `τ_d`, a rate limit and an angle limit
+//! (MacAdam's preview-follower structure reduced to one preview point; Guo and Guan's
+//! preview-follower theory gives the same steady state). On a circle the straight-ahead preview
+//! point lies `L² / (2 R)` outside the path, so the driver settles on κ = 1 / R with no offset.
+//!
+//! An open-loop profile (a steering step) replaces the preview for the step-steer test.
+
+use super::course::Course;
+use super::plant::PlantState;
+
+/// Preview driver parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriverParams {
+    /// Preview time T_p (s); 0.9 s is 15 m at 60 km/h.
+    pub preview_time: f64,
+    /// Shortest preview distance (m), used at low speed.
+    pub min_preview_distance: f64,
+    /// First-order steering lag τ_d (s).
+    pub steer_lag: f64,
+    /// Largest front-wheel steer angle (rad).
+    pub max_steer: f64,
+    /// Largest front-wheel steer rate (rad/s); 0.6 rad/s is ≈ 550 °/s at the hand wheel with a
+    /// 16:1 ratio, an emergency rate.
+    pub max_steer_rate: f64,
+    /// Stability factor A (s²/m²) of the driver's internal model: the plant's own.
+    pub stability_factor: f64,
+    /// Wheelbase l (m) of the driver's internal model.
+    pub wheelbase: f64,
+}
+
+impl Default for DriverParams {
+    fn default() -> Self {
+        DriverParams {
+            preview_time: 0.9,
+            min_preview_distance: 5.0,
+            steer_lag: 0.15,
+            max_steer: 0.5,
+            max_steer_rate: 0.6,
+            stability_factor: 0.0,
+            wheelbase: 2.6,
+        }
+    }
+}
+
+/// How the steer angle is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Steering {
+    /// Preview driver following the course centre line.
+    Preview(DriverParams),
+    /// Open-loop steering step of `angle` rad (front wheels) at `time` s, ramped over `ramp` s.
+    Step {
+        /// Step size (rad).
+        angle: f64,
+        /// Start of the step (s).
+        time: f64,
+        /// Ramp duration (s).
+        ramp: f64,
+    },
+}
+
+/// The driver's state: the front-wheel steer angle it holds.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Driver {
+    /// Front-wheel steer angle δ_f (rad).
+    pub delta_f: f64,
+    /// Lateral offset of the centre line from the preview point (m), for the trace.
+    pub preview_error: f64,
+}
+
+impl Driver {
+    /// Advance by `dt` and return the new steer angle.
+    pub fn update(
+        &mut self,
+        steering: &Steering,
+        course: &Course,
+        state: &PlantState,
+        time: f64,
+        dt: f64,
+    ) -> f64 {
+        match steering {
+            Steering::Preview(p) => {
+                let speed = libm::sqrt(state.vx * state.vx + state.vy * state.vy);
+                let distance = (speed * p.preview_time).max(p.min_preview_distance);
+                let course_angle = state.heading + libm::atan2(state.vy, state.vx.abs().max(0.1));
+                let px = state.x + distance * libm::cos(course_angle);
+                let py = state.y + distance * libm::sin(course_angle);
+                let error = -course.centre_offset(px, py).unwrap_or(0.0);
+                self.preview_error = error;
+                let curvature = 2.0 * error / (distance * distance);
+                let target = (curvature * p.wheelbase * (1.0 + p.stability_factor * speed * speed))
+                    .clamp(-p.max_steer, p.max_steer);
+                let lagged = if p.steer_lag > 0.0 {
+                    (target - self.delta_f) * (1.0 - libm::exp(-dt / p.steer_lag))
+                } else {
+                    target - self.delta_f
+                };
+                let max_change = p.max_steer_rate * dt;
+                self.delta_f = (self.delta_f + lagged.clamp(-max_change, max_change))
+                    .clamp(-p.max_steer, p.max_steer);
+            }
+            Steering::Step {
+                angle,
+                time: start,
+                ramp,
+            } => {
+                let s = if *ramp > 0.0 {
+                    ((time - start) / ramp).clamp(0.0, 1.0)
+                } else if time >= *start {
+                    1.0
+                } else {
+                    0.0
+                };
+                self.delta_f = angle * s;
+                self.preview_error = 0.0;
+            }
+        }
+        self.delta_f
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steers_towards_the_line() {
+        let course = Course::Straight {
+            width: 3.0,
+            x_start: 0.0,
+            x_end: 100.0,
+        };
+        let mut driver = Driver::default();
+        let state = PlantState {
+            y: -1.0,
+            vx: 16.0,
+            ..PlantState::default()
+        };
+        let steering = Steering::Preview(DriverParams::default());
+        let mut delta = 0.0;
+        for i in 0..2000 {
+            delta = driver.update(&steering, &course, &state, f64::from(i) * 1e-3, 1e-3);
+        }
+        // Settled: δ = 2 e l / L² with e = 1 m, L = 14.4 m.
+        let expected = 2.0 * 1.0 * 2.6 / (16.0 * 0.9_f64).powi(2);
+        assert!((delta - expected).abs() < 1e-6, "{delta} {expected}");
+    }
+
+    #[test]
+    fn rate_limit_holds() {
+        let course = Course::Straight {
+            width: 3.0,
+            x_start: 0.0,
+            x_end: 100.0,
+        };
+        let params = DriverParams {
+            steer_lag: 0.0,
+            ..DriverParams::default()
+        };
+        let mut driver = Driver::default();
+        let state = PlantState {
+            y: -50.0,
+            vx: 16.0,
+            ..PlantState::default()
+        };
+        let delta = driver.update(&Steering::Preview(params), &course, &state, 0.0, 1e-3);
+        assert!((delta - 0.6e-3).abs() < 1e-15);
+    }
+}

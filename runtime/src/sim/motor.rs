@@ -1,0 +1,112 @@
+//! The in-wheel motor: the Table 3 torque envelope (motoring and regenerating) and a first-order torque lag.
+
+/// One in-wheel motor (all four are alike).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotorParams {
+    /// Peak torque T_m (N·m), Table 3: 340 N·m.
+    pub peak_torque: f64,
+    /// Peak power P_m (W), Table 3: 28 kW.
+    pub peak_power: f64,
+    /// Maximum speed n_m (rad/s), Table 3: 1200 rpm; no torque above it.
+    pub max_speed: f64,
+    /// Time constant of the first-order torque response (s). Table 3 gives none; 10 ms is typical
+    /// of a permanent-magnet hub motor's current loop plus inverter.
+    pub time_constant: f64,
+}
+
+impl Default for MotorParams {
+    fn default() -> Self {
+        MotorParams {
+            peak_torque: 340.0,
+            peak_power: 28_000.0,
+            max_speed: 1200.0 * core::f64::consts::TAU / 60.0,
+            time_constant: 0.010,
+        }
+    }
+}
+
+impl MotorParams {
+    /// Largest torque magnitude available at wheel speed `omega` (rad/s), for driving and for
+    /// regenerative braking alike: `T_m` up to the corner speed `P_m / T_m` (82 rad/s), then
+    /// `P_m / |ω|`, and zero above `n_m`.
+    pub fn torque_limit(&self, omega: f64) -> f64 {
+        let speed = omega.abs();
+        if speed.is_nan() || speed > self.max_speed {
+            return 0.0;
+        }
+        if speed * self.peak_torque <= self.peak_power {
+            self.peak_torque
+        } else {
+            self.peak_power / speed
+        }
+    }
+
+    /// `torque` clamped into the envelope at `omega`; a non-finite request gives zero torque.
+    pub fn clamp(&self, torque: f64, omega: f64) -> f64 {
+        if !torque.is_finite() {
+            return 0.0;
+        }
+        let limit = self.torque_limit(omega);
+        torque.clamp(-limit, limit)
+    }
+}
+
+/// The delivered torques of the four motors: a first-order lag towards the clamped command,
+/// advanced once per control period with its exact discrete solution (a zero-order hold on the
+/// command), then held over the integration step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Motors {
+    /// Delivered torque per wheel (N·m), order fl fr rl rr.
+    pub torque: [f64; 4],
+}
+
+impl Motors {
+    /// Advance the lag by `dt` towards `command`, then clamp into the envelope at the present
+    /// wheel speeds (the power limit holds at every instant, not only in steady state).
+    pub fn update(&mut self, params: &MotorParams, command: &[f64; 4], omega: &[f64; 4], dt: f64) {
+        let blend = if params.time_constant > 0.0 {
+            1.0 - libm::exp(-dt / params.time_constant)
+        } else {
+            1.0
+        };
+        for i in 0..4 {
+            let target = params.clamp(command[i], omega[i]);
+            let lagged = self.torque[i] + blend * (target - self.torque[i]);
+            self.torque[i] = params.clamp(lagged, omega[i]);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_3_envelope() {
+        let motor = MotorParams::default();
+        // 60 km/h on R = 0.3 m is 55.6 rad/s (531 rpm): full torque.
+        assert_eq!(motor.torque_limit(60.0 / 3.6 / 0.3), 340.0);
+        // Corner speed 28 kW / 340 N·m = 82.35 rad/s.
+        assert_eq!(motor.torque_limit(82.0), 340.0);
+        assert!((motor.torque_limit(100.0) - 280.0).abs() < 1e-9);
+        assert!((motor.torque_limit(-100.0) - 280.0).abs() < 1e-9);
+        assert_eq!(
+            motor.torque_limit(1201.0 * std::f64::consts::TAU / 60.0),
+            0.0
+        );
+        assert_eq!(motor.torque_limit(f64::NAN), 0.0);
+        assert_eq!(motor.clamp(-500.0, 50.0), -340.0);
+        assert_eq!(motor.clamp(f64::INFINITY, 50.0), 0.0);
+    }
+
+    #[test]
+    fn lag_reaches_63_percent_after_one_time_constant() {
+        let motor = MotorParams::default();
+        let mut motors = Motors::default();
+        for _ in 0..10 {
+            motors.update(&motor, &[100.0; 4], &[50.0; 4], 0.001);
+        }
+        let expected = 100.0 * (1.0 - (-1.0_f64).exp());
+        assert!((motors.torque[0] - expected).abs() < 1e-9);
+    }
+}

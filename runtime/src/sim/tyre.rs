@@ -1,0 +1,300 @@
+//! The combined-slip Magic Formula tyre: pure-slip curves with a peak and fall-off, combined by normalised slip.
+//!
+//! # Model
+//!
+//! Pure slip follows Pacejka's Magic Formula (Pacejka, *Tire and Vehicle Dynamics*, 3rd ed.,
+//! 2012, §4.3.2, the MF 5.2 / "Pacejka 2002" naming of the coefficients):
+//!
+//! ```text
+//! F = D sin(C atan(B x − E (B x − atan(B x))))
+//! D = μ (p_D1 + p_D2 df_z) F_z,  df_z = (F_z − F_z0) / F_z0
+//! K_x = p_Kx1 F_z                                  (longitudinal slip stiffness, N per unit slip)
+//! K_y = |p_Ky1| F_z0 sin(2 atan(F_z / (p_Ky2 F_z0))) (cornering stiffness, N/rad)
+//! B = K / (C D)
+//! ```
+//!
+//! The road scales only the peak (the MF λ_μ scaling): the cornering and slip stiffnesses do not
+//! depend on μ, so on ice the linear range is short and the force peaks and falls off early. With
+//! C > 1 the force falls beyond its peak towards `D sin(C π / 2)`; this fall-off is what makes a car
+//! lose stability at the limit, and it is why a plateauing (Dugoff) or linear tyre would hide it.
+//!
+//! Combined slip uses the normalised-slip (similarity) method of Bakker, Nyborg and Pacejka
+//! (SAE 870421; Pacejka 2012, §4.3.1): each slip is divided by the slip at which its pure-slip
+//! curve peaks, `s_x = κ / κ_peak`, `s_y = tan α / tan α_peak`, both curves are evaluated at the
+//! common magnitude `s = √(s_x² + s_y²)`, and the force points along the slip:
+//! `F_x = (s_x / s) F_x0(s κ_peak)`, `F_y = −(s_y / s) F_y0(s tan α_peak)`. Pure slip is recovered
+//! exactly, small combined slips give `F_x = K_x κ`, `F_y = −K_y tan α`, and the resultant stays
+//! inside the friction ellipse of the two peaks. The peak slips follow from the curve itself:
+//! `B x_peak = φ` where `φ (1 − E) + E atan φ = tan(π / (2 C))`, solved once per tyre model.
+//!
+//! # Coefficients
+//!
+//! The curve shapes and stiffnesses are the published BMW 320i passenger-car set that DESIGN.md
+//! cites (p_Cx1 1.64, p_Dx1 1.17, p_Ex1 0.46, p_Kx1 22.3; p_Cy1 1.35, p_Dy1 1.05, p_Ky1 −21.9).
+//! That set does not fix the load dependence or the lateral curvature, so these are typical
+//! passenger-car values chosen here: F_z0 = 4000 N, p_Dx2 −0.06, p_Dy2 −0.08 (the peak friction
+//! falls with load, which is why lateral load transfer costs axle grip), p_Ky2 1.5 (cornering
+//! stiffness degressive in load: 82 kN/rad at the front static load 4153 N, 66 kN/rad at the rear
+//! 2768 N) and p_Ey1 −0.8.
+//!
+//! # Sign convention
+//!
+//! ISO 8855 axes (x forward, y left, z up). The slip ratio is `κ = (ω R − v_x) / v_x` (positive
+//! when driving). The slip angle is `α = atan(v_y / v_x)` of the contact-patch velocity in the
+//! wheel frame: positive when the patch slides left, and the lateral force then points right,
+//! `F_y = −K_y α` for small α (the sign of the paper's eq 10).
+
+/// Magic Formula coefficients (dimensionless unless stated).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MagicFormula {
+    /// Nominal load F_z0 (N) of the load-dependence terms.
+    pub nominal_load: f64,
+    /// Longitudinal shape factor p_Cx1.
+    pub pcx1: f64,
+    /// Longitudinal peak friction at nominal load p_Dx1.
+    pub pdx1: f64,
+    /// Longitudinal peak friction load dependence p_Dx2.
+    pub pdx2: f64,
+    /// Longitudinal curvature p_Ex1.
+    pub pex1: f64,
+    /// Longitudinal slip stiffness per unit load p_Kx1.
+    pub pkx1: f64,
+    /// Lateral shape factor p_Cy1.
+    pub pcy1: f64,
+    /// Lateral peak friction at nominal load p_Dy1.
+    pub pdy1: f64,
+    /// Lateral peak friction load dependence p_Dy2.
+    pub pdy2: f64,
+    /// Lateral curvature p_Ey1.
+    pub pey1: f64,
+    /// Maximum cornering stiffness per nominal load p_Ky1 (negative in the MF sign convention).
+    pub pky1: f64,
+    /// Load at which the cornering stiffness peaks, per nominal load, p_Ky2.
+    pub pky2: f64,
+}
+
+impl Default for MagicFormula {
+    /// The BMW 320i shape and stiffness set with the load terms documented at module level.
+    fn default() -> Self {
+        MagicFormula {
+            nominal_load: 4000.0,
+            pcx1: 1.64,
+            pdx1: 1.17,
+            pdx2: -0.06,
+            pex1: 0.46,
+            pkx1: 22.3,
+            pcy1: 1.35,
+            pdy1: 1.05,
+            pdy2: -0.08,
+            pey1: -0.8,
+            pky1: -21.9,
+            pky2: 1.5,
+        }
+    }
+}
+
+impl MagicFormula {
+    /// Longitudinal slip stiffness K_x (N per unit slip ratio) at load `fz` (N).
+    pub fn slip_stiffness(&self, fz: f64) -> f64 {
+        self.pkx1 * fz.max(0.0)
+    }
+
+    /// Cornering stiffness K_y (N/rad, positive) at load `fz` (N); independent of μ.
+    pub fn cornering_stiffness(&self, fz: f64) -> f64 {
+        let fz0 = self.nominal_load;
+        self.pky1.abs() * fz0 * libm::sin(2.0 * libm::atan(fz.max(0.0) / (self.pky2 * fz0)))
+    }
+
+    /// Longitudinal peak force D_x (N) at load `fz` on a road of adhesion `mu`.
+    pub fn peak_longitudinal(&self, fz: f64, mu: f64) -> f64 {
+        let fz = fz.max(0.0);
+        let dfz = (fz - self.nominal_load) / self.nominal_load;
+        (mu * (self.pdx1 + self.pdx2 * dfz) * fz).max(0.0)
+    }
+
+    /// Lateral peak force D_y (N) at load `fz` on a road of adhesion `mu`.
+    pub fn peak_lateral(&self, fz: f64, mu: f64) -> f64 {
+        let fz = fz.max(0.0);
+        let dfz = (fz - self.nominal_load) / self.nominal_load;
+        (mu * (self.pdy1 + self.pdy2 * dfz) * fz).max(0.0)
+    }
+}
+
+/// `φ` with `φ (1 − E) + E atan φ = tan(π / (2 C))`: the value of `B x` at the curve's peak.
+/// For `C ≤ 1` the curve has no interior peak; 1 is returned so the normalisation stays finite.
+fn peak_argument(shape: f64, curvature: f64) -> f64 {
+    if !(shape > 1.0 && shape < 2.0) || curvature >= 1.0 {
+        return 1.0;
+    }
+    let target = libm::tan(core::f64::consts::FRAC_PI_2 / shape);
+    // The left side increases monotonically in φ for E < 1: bisection on a bracket.
+    let (mut low, mut high) = (0.0_f64, 1.0e3_f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (low + high);
+        let value = mid * (1.0 - curvature) + curvature * libm::atan(mid);
+        if value < target {
+            low = mid;
+        } else {
+            high = mid;
+        }
+    }
+    0.5 * (low + high)
+}
+
+/// Force of one tyre in its wheel frame (N).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TyreForce {
+    /// Longitudinal force F_x (N), positive forward.
+    pub fx: f64,
+    /// Lateral force F_y (N), positive left.
+    pub fy: f64,
+}
+
+/// A Magic Formula tyre with its peak arguments solved once; evaluating it never allocates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tyre {
+    coefficients: MagicFormula,
+    peak_argument_x: f64,
+    peak_argument_y: f64,
+}
+
+impl Tyre {
+    /// Prepare a tyre from its coefficients.
+    pub fn new(coefficients: MagicFormula) -> Self {
+        Tyre {
+            coefficients,
+            peak_argument_x: peak_argument(coefficients.pcx1, coefficients.pex1),
+            peak_argument_y: peak_argument(coefficients.pcy1, coefficients.pey1),
+        }
+    }
+
+    /// The coefficients this tyre was built from.
+    pub fn coefficients(&self) -> &MagicFormula {
+        &self.coefficients
+    }
+
+    /// Slip ratio at which the pure longitudinal force peaks, at load `fz` and adhesion `mu`.
+    pub fn peak_slip_ratio(&self, fz: f64, mu: f64) -> f64 {
+        let c = &self.coefficients;
+        self.peak_argument_x * c.pcx1 * c.peak_longitudinal(fz, mu) / c.slip_stiffness(fz)
+    }
+
+    /// `tan α` at which the pure lateral force peaks, at load `fz` and adhesion `mu`.
+    pub fn peak_slip_angle_tan(&self, fz: f64, mu: f64) -> f64 {
+        let c = &self.coefficients;
+        self.peak_argument_y * c.pcy1 * c.peak_lateral(fz, mu) / c.cornering_stiffness(fz)
+    }
+
+    /// Combined-slip forces at load `fz` (N), adhesion `mu`, slip ratio `kappa` and `tan α`.
+    /// A wheel without load or on a road without grip carries no force.
+    pub fn force(&self, fz: f64, mu: f64, kappa: f64, tan_alpha: f64) -> TyreForce {
+        let c = &self.coefficients;
+        let dx = c.peak_longitudinal(fz, mu);
+        let dy = c.peak_lateral(fz, mu);
+        if dx <= 0.0 || dy <= 0.0 {
+            return TyreForce::default();
+        }
+        let kx = c.slip_stiffness(fz);
+        let ky = c.cornering_stiffness(fz);
+        let bx = kx / (c.pcx1 * dx);
+        let by = ky / (c.pcy1 * dy);
+        // Normalised slips: 1 at the pure-slip peak.
+        let sx = kappa * bx / self.peak_argument_x;
+        let sy = tan_alpha * by / self.peak_argument_y;
+        let s = libm::sqrt(sx * sx + sy * sy);
+        if s < 1e-9 {
+            return TyreForce {
+                fx: kx * kappa,
+                fy: -ky * tan_alpha,
+            };
+        }
+        let ux = self.peak_argument_x * s;
+        let uy = self.peak_argument_y * s;
+        let fx0 = dx * libm::sin(c.pcx1 * libm::atan(ux - c.pex1 * (ux - libm::atan(ux))));
+        let fy0 = dy * libm::sin(c.pcy1 * libm::atan(uy - c.pey1 * (uy - libm::atan(uy))));
+        TyreForce {
+            fx: fx0 * sx / s,
+            fy: -fy0 * sy / s,
+        }
+    }
+}
+
+impl Default for Tyre {
+    fn default() -> Self {
+        Tyre::new(MagicFormula::default())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cornering_stiffness_at_static_loads() {
+        // |p_Ky1| F_z0 sin(2 atan(F_z / (p_Ky2 F_z0))) with F_z0 4000 N, p_Ky2 1.5.
+        let mf = MagicFormula::default();
+        let expected = |fz: f64| 21.9 * 4000.0 * (2.0 * (fz / 6000.0_f64).atan()).sin();
+        assert!((mf.cornering_stiffness(4153.0) - expected(4153.0)).abs() < 1e-6);
+        assert!((mf.cornering_stiffness(4153.0) - 82_000.0).abs() < 500.0);
+        assert!((mf.cornering_stiffness(2768.0) - 66_500.0).abs() < 500.0);
+    }
+
+    #[test]
+    fn small_slip_is_linear() {
+        let tyre = Tyre::default();
+        let fz = 4153.0;
+        let f = tyre.force(fz, 0.75, 1e-5, 0.0);
+        assert!((f.fx / (22.3 * fz * 1e-5) - 1.0).abs() < 1e-6);
+        let f = tyre.force(fz, 0.75, 0.0, 1e-5);
+        let ky = MagicFormula::default().cornering_stiffness(fz);
+        assert!((f.fy / (-ky * 1e-5) - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn pure_slip_peaks_at_d_and_falls_off() {
+        let tyre = Tyre::default();
+        let (fz, mu) = (4000.0, 0.75);
+        let peak = tyre.peak_slip_ratio(fz, mu);
+        let at_peak = tyre.force(fz, mu, peak, 0.0).fx;
+        // At nominal load D = μ p_Dx1 F_z.
+        assert!((at_peak - 0.75 * 1.17 * 4000.0).abs() < 1e-6 * at_peak);
+        assert!(tyre.force(fz, mu, 0.98 * peak, 0.0).fx < at_peak);
+        assert!(tyre.force(fz, mu, 1.02 * peak, 0.0).fx < at_peak);
+        // Locked wheel: well below the peak, above the asymptote D sin(C π/2).
+        let locked = -tyre.force(fz, mu, -1.0, 0.0).fx;
+        let asymptote = at_peak * (1.64 * core::f64::consts::FRAC_PI_2).sin();
+        assert!(locked < 0.9 * at_peak && locked > asymptote);
+        let lateral_peak = tyre.peak_slip_angle_tan(fz, mu);
+        let fy = -tyre.force(fz, mu, 0.0, lateral_peak).fy;
+        assert!((fy - 0.75 * 1.05 * 4000.0).abs() < 1e-6 * fy);
+        assert!(-tyre.force(fz, mu, 0.0, 0.5).fy < fy);
+    }
+
+    #[test]
+    fn combined_slip_stays_inside_the_friction_ellipse() {
+        let tyre = Tyre::default();
+        let (fz, mu) = (4153.0, 0.2);
+        let dx = MagicFormula::default().peak_longitudinal(fz, mu);
+        let dy = MagicFormula::default().peak_lateral(fz, mu);
+        for i in 0..40 {
+            for j in 0..40 {
+                let kappa = -1.0 + 2.0 * f64::from(i) / 39.0;
+                let tan_alpha = -0.5 + f64::from(j) / 39.0;
+                let f = tyre.force(fz, mu, kappa, tan_alpha);
+                let ellipse = (f.fx / dx).powi(2) + (f.fy / dy).powi(2);
+                assert!(ellipse <= 1.0 + 1e-9, "{kappa} {tan_alpha} {ellipse}");
+            }
+        }
+        // Driving while cornering costs lateral force.
+        let pure = tyre.force(fz, mu, 0.0, 0.02).fy;
+        let combined = tyre.force(fz, mu, 0.05, 0.02).fy;
+        assert!(combined.abs() < pure.abs());
+    }
+
+    #[test]
+    fn no_load_or_no_grip_gives_no_force() {
+        let tyre = Tyre::default();
+        assert_eq!(tyre.force(0.0, 0.75, 0.1, 0.1), TyreForce::default());
+        assert_eq!(tyre.force(4000.0, 0.0, 0.1, 0.1), TyreForce::default());
+    }
+}
