@@ -1,6 +1,9 @@
 //! `yawc check FILE... [--ir]`: parse and check strategies, render diagnostics.
+//!
+//! Exit codes: 0 when every file is valid, 1 when any file has a diagnostic, 2 when a file
+//! cannot be read (like clap's usage errors: the command could not do its job at all).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
@@ -13,7 +16,58 @@ pub struct Args {
     pub ir: bool,
 }
 
-pub fn run(_args: Args) -> ExitCode {
-    eprintln!("error: `yawc check` is not built yet");
-    ExitCode::from(1)
+/// The outcome of reading and checking one file.
+enum Outcome {
+    Valid,
+    Diagnostics,
+    Unreadable,
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let mut worst = 0u8;
+    for path in &args.files {
+        let code = match check_one(path, args.ir) {
+            Outcome::Valid => 0,
+            Outcome::Diagnostics => 1,
+            Outcome::Unreadable => 2,
+        };
+        worst = worst.max(code);
+    }
+    ExitCode::from(worst)
+}
+
+fn check_one(path: &Path, print_ir: bool) -> Outcome {
+    let name = path.display().to_string();
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: cannot read {name}: {e}");
+            return Outcome::Unreadable;
+        }
+    };
+    let source = match yawc_dsl::source_from_bytes(&bytes) {
+        Ok(s) => s,
+        Err(d) => {
+            eprint!("{}", d.render(&name, &String::from_utf8_lossy(&bytes)));
+            return Outcome::Diagnostics;
+        }
+    };
+    match yawc_dsl::compile(source) {
+        Ok(strategy) => {
+            if print_ir {
+                match serde_json::to_string_pretty(&strategy) {
+                    Ok(json) => println!("{json}"),
+                    Err(e) => {
+                        eprintln!("error: cannot print the IR of {name} as JSON: {e}");
+                        return Outcome::Diagnostics;
+                    }
+                }
+            }
+            Outcome::Valid
+        }
+        Err(d) => {
+            eprint!("{}", d.render(&name, source));
+            Outcome::Diagnostics
+        }
+    }
 }

@@ -1,0 +1,2870 @@
+//! AST → IR: name resolution, stage order, dimensions, table shapes, plausibility.
+//!
+//! The checker walks the whole file and collects every diagnostic it can find; it produces an
+//! [`ir::Strategy`] only when there are none. `let` definitions are inlined at each use, so a
+//! signal read inside a `let` is checked against the stage of the expression that uses it.
+
+use std::collections::{HashMap, HashSet};
+
+use crate::ast::{self, ExprKind, Span};
+use crate::diagnostics::{did_you_mean, Diagnostic};
+use crate::ir::{self, Expr, Func, Signal, WheelSignal};
+use crate::units::{parse_unit, Dim};
+
+/// Standard gravity used for the constant `g` (m/s²).
+pub const GRAVITY: f64 = 9.81;
+
+/// Where an expression is evaluated; decides which signals it may read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stage {
+    /// Vehicle parameters, schedule breakpoints, membership parameters: no signals at all.
+    Const,
+    /// Stage 1, the road estimate `mu`.
+    Road,
+    /// Stage 2, the reference limits.
+    Reference,
+    /// Stage 3, the speed PID.
+    Speed,
+    /// Stage 4, the inputs of the K correction fuzzy system.
+    Correction,
+    /// Stage 4, the yaw-moment PID error (after K and γ0 are known).
+    YawError,
+    /// Stage 4, the inputs of the Δkp/Δki/Δkd fuzzy systems (after the yaw error is known).
+    Tuning,
+    /// Stage 5, the allocator (and fuzzy systems no stage uses).
+    Allocation,
+}
+
+impl Stage {
+    fn level(self) -> u8 {
+        match self {
+            Stage::Const => 0,
+            Stage::Road => 10,
+            Stage::Reference => 20,
+            Stage::Speed => 30,
+            Stage::Correction => 40,
+            Stage::YawError => 41,
+            Stage::Tuning => 42,
+            Stage::Allocation => 50,
+        }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            Stage::Const => "a constant",
+            Stage::Road => "the road estimate (stage 1)",
+            Stage::Reference => "the reference (stage 2)",
+            Stage::Speed => "speed control (stage 3)",
+            Stage::Correction => "the K correction inputs (stage 4)",
+            Stage::YawError => "the yaw-moment error (stage 4)",
+            Stage::Tuning => "the gain-tuning fuzzy inputs (stage 4)",
+            Stage::Allocation => "the allocator (stage 5)",
+        }
+    }
+}
+
+/// The level a signal is written at; it is readable in stages of a strictly higher level.
+fn written_at(s: Signal) -> u8 {
+    match s {
+        Signal::Mu => 10,
+        Signal::YawRateDes | Signal::SideslipDes => 20,
+        Signal::FxDes => 30,
+        Signal::Correction | Signal::YawRateNominal => 40,
+        Signal::YawError | Signal::YawErrorRate => 41,
+        _ => 0,
+    }
+}
+
+fn writer(s: Signal) -> &'static str {
+    match s {
+        Signal::Mu => "the road estimate (stage 1)",
+        Signal::YawRateDes | Signal::SideslipDes => "the reference (stage 2)",
+        Signal::FxDes => "speed control (stage 3)",
+        Signal::Correction | Signal::YawRateNominal => "the K correction (stage 4)",
+        _ => "the yaw-moment controller (stage 4)",
+    }
+}
+
+fn signal_dim(s: Signal) -> Dim {
+    match s {
+        Signal::Vx | Signal::Vy | Signal::VxDes => Dim::M_PER_S,
+        Signal::YawRate
+        | Signal::BetaDot
+        | Signal::YawRateDes
+        | Signal::YawRateNominal
+        | Signal::YawError => Dim::PER_S,
+        Signal::Beta | Signal::DeltaF | Signal::Mu | Signal::SideslipDes | Signal::Correction => {
+            Dim::NONE
+        }
+        Signal::Ax | Signal::Ay => Dim::M_PER_S2,
+        Signal::FxDes => Dim::N,
+        Signal::YawErrorRate => Dim::PER_S2,
+    }
+}
+
+const WHEEL_SIGNALS: [WheelSignal; 4] = [
+    WheelSignal::Fz,
+    WheelSignal::Mu,
+    WheelSignal::Omega,
+    WheelSignal::Alpha,
+];
+
+fn wheel_signal_dim(s: WheelSignal) -> Dim {
+    match s {
+        WheelSignal::Fz => Dim::N,
+        WheelSignal::Mu | WheelSignal::Alpha => Dim::NONE,
+        WheelSignal::Omega => Dim::PER_S,
+    }
+}
+
+const FUNCS: [(&str, Func); 12] = [
+    ("min", Func::Min),
+    ("max", Func::Max),
+    ("abs", Func::Abs),
+    ("sgn", Func::Sgn),
+    ("sqrt", Func::Sqrt),
+    ("atan", Func::Atan),
+    ("atan2", Func::Atan2),
+    ("sin", Func::Sin),
+    ("cos", Func::Cos),
+    ("tan", Func::Tan),
+    ("exp", Func::Exp),
+    ("clamp", Func::Clamp),
+];
+
+const CONSTANTS: [&str; 2] = ["g", "pi"];
+
+/// The seven terms of the `uniform` helper when no names are given.
+pub const DEFAULT_TERMS: [&str; 7] = ["NB", "NM", "NS", "Z", "PS", "PM", "PB"];
+
+struct ScheduleInfo {
+    index: usize,
+    width: usize,
+    param_dim: Dim,
+    value_dims: Vec<Dim>,
+}
+
+struct FuzzyInfo {
+    index: usize,
+    output_dim: Dim,
+}
+
+struct Checker<'a> {
+    errors: Vec<Diagnostic>,
+    lets: HashMap<&'a str, &'a ast::Let>,
+    let_stack: Vec<&'a str>,
+    reported_cycles: HashSet<Vec<String>>,
+    schedules: HashMap<&'a str, ScheduleInfo>,
+    fuzzy: HashMap<&'a str, FuzzyInfo>,
+}
+
+fn r(span: Span) -> std::ops::Range<usize> {
+    span.range()
+}
+
+/// A diagnostic span covering just the first word of an item (its keyword).
+fn head(span: Span, word: &str) -> std::ops::Range<usize> {
+    span.start..span.start + word.len()
+}
+
+/// Lower a parsed file; `Err` carries every diagnostic found.
+pub fn check_file(file: &ast::File) -> Result<ir::Strategy, Vec<Diagnostic>> {
+    let mut c = Checker {
+        errors: Vec::new(),
+        lets: HashMap::new(),
+        let_stack: Vec::new(),
+        reported_cycles: HashSet::new(),
+        schedules: HashMap::new(),
+        fuzzy: HashMap::new(),
+    };
+    let strategy = c.file(file);
+    if c.errors.is_empty() {
+        Ok(strategy.expect("a strategy when there are no diagnostics"))
+    } else {
+        Err(c.errors)
+    }
+}
+
+impl<'a> Checker<'a> {
+    fn err(&mut self, d: Diagnostic) {
+        self.errors.push(d);
+    }
+
+    fn file(&mut self, file: &'a ast::File) -> Option<ir::Strategy> {
+        // Pass 1: names of lets, schedules and fuzzy blocks; single items.
+        let mut names: HashMap<&str, (Span, &'static str)> = HashMap::new();
+        let mut vehicle: Option<&ast::Block> = None;
+        let mut reference: Option<&ast::Reference> = None;
+        let mut estimate: Option<&ast::Estimate> = None;
+        let mut allocate: Option<&ast::Allocate> = None;
+        let mut speed: Option<&ast::Controller> = None;
+        let mut yaw: Option<&ast::Controller> = None;
+        let mut fuzzy_spans: HashMap<&str, Span> = HashMap::new();
+        for item in &file.items {
+            match item {
+                ast::Item::Vehicle(b) => self.single(&mut vehicle, b, b.span, "vehicle"),
+                ast::Item::Reference(x) => self.single(&mut reference, x, x.span, "reference"),
+                ast::Item::Estimate(x) => self.single(&mut estimate, x, x.span, "estimate"),
+                ast::Item::Allocate(x) => self.single(&mut allocate, x, x.span, "allocate"),
+                ast::Item::Controller(x) => match x.stage.name.as_str() {
+                    "speed" => self.single(&mut speed, x, x.span, x.kind.keyword()),
+                    "yaw_moment" => self.single(&mut yaw, x, x.span, x.kind.keyword()),
+                    other => {
+                        let hint = did_you_mean(other, ["speed", "yaw_moment"])
+                            .unwrap_or_else(|| "controllers are `pid speed { .. }` and `fuzzy_pid yaw_moment { .. }`".into());
+                        self.err(
+                            Diagnostic::new(
+                                r(x.stage.span),
+                                format!("unknown controller stage `{other}`"),
+                            )
+                            .with_label("expected `speed` or `yaw_moment`")
+                            .with_hint(hint),
+                        );
+                    }
+                },
+                ast::Item::Let(l) => {
+                    self.declare_name(&mut names, &l.name, "let");
+                    self.lets.entry(&l.name.name).or_insert(l);
+                }
+                ast::Item::Schedule(s) => self.declare_name(&mut names, &s.name, "schedule"),
+                ast::Item::Fuzzy(f) => {
+                    if let Some(first) = fuzzy_spans.get(f.name.name.as_str()) {
+                        self.err(
+                            Diagnostic::new(
+                                r(f.name.span),
+                                format!("duplicate fuzzy block `{}`", f.name.name),
+                            )
+                            .with_label("defined again here")
+                            .with_secondary(r(*first), "first defined here")
+                            .with_hint("give each fuzzy block its own name"),
+                        );
+                    } else {
+                        fuzzy_spans.insert(&f.name.name, f.name.span);
+                    }
+                }
+            }
+        }
+
+        // Pass 2: schedules (constants only), so expressions anywhere can call them.
+        let mut schedules = Vec::new();
+        for item in &file.items {
+            if let ast::Item::Schedule(s) = item {
+                if let Some(ir) = self.schedule(s, schedules.len()) {
+                    schedules.push(ir);
+                }
+            }
+        }
+
+        // Which stage evaluates each fuzzy block (from the yaw-moment controller's references).
+        let mut fuzzy_stage: HashMap<&str, Stage> = HashMap::new();
+        if let Some(y) = yaw {
+            for e in &y.body.entries {
+                let stage = match e.key.name.as_str() {
+                    "correction" => Stage::Correction,
+                    "delta_kp" | "delta_ki" | "delta_kd" => Stage::Tuning,
+                    _ => continue,
+                };
+                if let ast::EntryValue::Expr(ast::Expr {
+                    kind: ExprKind::Name(n),
+                    ..
+                }) = &e.value
+                {
+                    let slot = fuzzy_stage.entry(&n.name).or_insert(stage);
+                    if stage.level() < slot.level() {
+                        *slot = stage;
+                    }
+                }
+            }
+        }
+
+        // Pass 3: fuzzy systems in definition order.
+        let mut fuzzy = Vec::new();
+        for item in &file.items {
+            if let ast::Item::Fuzzy(f) = item {
+                if self.fuzzy.contains_key(f.name.name.as_str()) {
+                    continue;
+                }
+                let stage = fuzzy_stage
+                    .get(f.name.name.as_str())
+                    .copied()
+                    .unwrap_or(Stage::Allocation);
+                let index = fuzzy.len();
+                let (sys, output_dim) = self.fuzzy_block(f, stage);
+                self.fuzzy
+                    .insert(&f.name.name, FuzzyInfo { index, output_dim });
+                fuzzy.push(sys);
+            }
+        }
+
+        // Every let once on its own, so problems in unused definitions are reported too.
+        for item in &file.items {
+            if let ast::Item::Let(l) = item {
+                self.let_stack.push(&l.name.name);
+                self.expr(&l.expr, Stage::Allocation);
+                self.let_stack.pop();
+            }
+        }
+
+        let vehicle_ir = match vehicle {
+            Some(b) => self.vehicle(b),
+            None => {
+                self.err(
+                    Diagnostic::new(r(file.header.span), "missing `vehicle` block")
+                        .with_label("this strategy has no vehicle")
+                        .with_hint(
+                            "add `vehicle { mass 1411 kg  ... }` with the parameters of Table 3",
+                        ),
+                );
+                None
+            }
+        };
+        let road_mu = match estimate {
+            Some(e) => {
+                if e.target.name != "mu" {
+                    self.err(
+                        Diagnostic::new(
+                            r(e.target.span),
+                            format!("cannot estimate `{}`", e.target.name),
+                        )
+                        .with_label("only the road adhesion `mu` is estimated")
+                        .with_hint("write `estimate mu = ...`"),
+                    );
+                }
+                let (x, d) = self.expr(&e.expr, Stage::Road);
+                self.expect_dim(e.expr.span, d, Dim::NONE, "the road adhesion estimate");
+                x
+            }
+            None => Expr::Binary(
+                ir::BinOp::Div,
+                Box::new(Expr::Sum(WheelSignal::Mu)),
+                Box::new(Expr::Const(4.0)),
+            ),
+        };
+        let reference_ir = match reference {
+            Some(x) => self.reference(x),
+            None => ir::Reference {
+                yaw_rate_limit: None,
+                sideslip_limit: None,
+            },
+        };
+        let speed_ir = speed.and_then(|s| self.speed(s));
+        let yaw_ir = yaw.and_then(|y| self.yaw_moment(y));
+        let allocation = match allocate {
+            Some(a) => self.allocation(a),
+            None => Some(ir::Allocation::Equal),
+        };
+        if !self.errors.is_empty() {
+            return None;
+        }
+        Some(ir::Strategy {
+            name: file.header.name.name.clone(),
+            description: file.header.description.text.clone(),
+            vehicle: vehicle_ir?,
+            schedules,
+            fuzzy,
+            road_mu,
+            reference: reference_ir,
+            speed: speed_ir,
+            yaw_moment: yaw_ir,
+            allocation: allocation?,
+        })
+    }
+
+    fn single<T>(&mut self, slot: &mut Option<&'a T>, x: &'a T, span: Span, what: &str) {
+        if slot.is_some() {
+            self.err(
+                Diagnostic::new(head(span, what), format!("duplicate `{what}` block"))
+                    .with_label("defined again here")
+                    .with_hint(format!(
+                        "a strategy has at most one `{what}` block; merge them"
+                    )),
+            );
+        } else {
+            *slot = Some(x);
+        }
+    }
+
+    fn declare_name(
+        &mut self,
+        names: &mut HashMap<&'a str, (Span, &'static str)>,
+        id: &'a ast::Ident,
+        kind: &'static str,
+    ) {
+        let n = id.name.as_str();
+        let reserved = if Signal::ALL.iter().any(|s| s.name() == n) {
+            Some("a signal")
+        } else if WHEEL_SIGNALS.iter().any(|s| s.name() == n) {
+            Some("a per-wheel signal")
+        } else if CONSTANTS.contains(&n) {
+            Some("a built-in constant")
+        } else if FUNCS.iter().any(|(f, _)| *f == n) || n == "sum" {
+            Some("a built-in function")
+        } else {
+            None
+        };
+        if let Some(what) = reserved {
+            self.err(
+                Diagnostic::new(r(id.span), format!("`{n}` is {what}"))
+                    .with_label(format!("a {kind} can't take this name"))
+                    .with_hint("choose another name"),
+            );
+            return;
+        }
+        if let Some((first, first_kind)) = names.get(n) {
+            self.err(
+                Diagnostic::new(r(id.span), format!("duplicate name `{n}`"))
+                    .with_label(format!("this {kind} reuses the name"))
+                    .with_secondary(r(*first), format!("first defined here as a {first_kind}"))
+                    .with_hint("lets and schedules share one namespace; rename one of them"),
+            );
+            return;
+        }
+        names.insert(n, (id.span, kind));
+    }
+
+    fn expect_dim(&mut self, span: Span, got: Dim, expected: Dim, what: &str) -> bool {
+        if got.fits(expected) {
+            return true;
+        }
+        self.err(
+            Diagnostic::new(r(span), format!("wrong dimension for {what}"))
+                .with_label(format!("this is in {got}, expected {expected}"))
+                .with_hint(format!(
+                    "{what} is in {expected}; write a unit of that dimension after the number, or a bare number in SI"
+                )),
+        );
+        false
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Expressions
+
+    /// Lower an expression evaluated in `stage`; on error, a diagnostic and `Const(0)`/`Any`.
+    fn expr(&mut self, e: &'a ast::Expr, stage: Stage) -> (Expr, Dim) {
+        match &e.kind {
+            ExprKind::Number { value, unit, .. } => match unit {
+                None => (Expr::Const(*value), Dim::Any),
+                Some(u) => match parse_unit(&u.text) {
+                    Some((f, d)) => (Expr::Const(value * f), d),
+                    None => {
+                        self.err(
+                            Diagnostic::new(r(u.span), format!("unknown unit `{}`", u.text))
+                                .with_label("not a unit"),
+                        );
+                        (Expr::Const(*value), Dim::Any)
+                    }
+                },
+            },
+            ExprKind::Paren(x) => self.expr(x, stage),
+            ExprKind::Neg(x) => {
+                let (x, d) = self.expr(x, stage);
+                (Expr::Neg(Box::new(x)), d)
+            }
+            ExprKind::Binary(op, a, b) => self.binary(*op, a, b, e.span, stage),
+            ExprKind::Name(id) => self.name(id, stage),
+            ExprKind::Wheel { signal, wheel } => {
+                let ws = WHEEL_SIGNALS
+                    .iter()
+                    .copied()
+                    .find(|s| s.name() == signal.name);
+                let w = ir::Wheel::ALL
+                    .iter()
+                    .copied()
+                    .find(|w| w.name() == wheel.name);
+                let mut ok = true;
+                if ws.is_none() {
+                    ok = false;
+                    self.err(
+                        Diagnostic::new(
+                            r(signal.span),
+                            format!("`{}` is not a per-wheel signal", signal.name),
+                        )
+                        .with_label("no such per-wheel signal")
+                        .with_hint(
+                            did_you_mean(&signal.name, WHEEL_SIGNALS.iter().map(|s| s.name()))
+                                .unwrap_or_else(|| {
+                                    "per-wheel signals are fz, mu, omega, alpha".into()
+                                }),
+                        ),
+                    );
+                }
+                if w.is_none() {
+                    ok = false;
+                    self.err(
+                        Diagnostic::new(r(wheel.span), format!("unknown wheel `{}`", wheel.name))
+                            .with_label("not a wheel")
+                            .with_hint(
+                                did_you_mean(&wheel.name, ir::Wheel::ALL.iter().map(|w| w.name()))
+                                    .unwrap_or_else(|| "wheels are fl, fr, rl, rr".into()),
+                            ),
+                    );
+                }
+                if stage == Stage::Const && ok {
+                    self.not_constant(e.span, &format!("{}.{}", signal.name, wheel.name));
+                    return (Expr::Const(0.0), Dim::Any);
+                }
+                match (ws, w) {
+                    (Some(s), Some(w)) => (Expr::Wheel(s, w), wheel_signal_dim(s)),
+                    _ => (Expr::Const(0.0), Dim::Any),
+                }
+            }
+            ExprKind::Call { func, args } => self.call(func, args, e.span, stage),
+            ExprKind::Index {
+                base,
+                index,
+                index_span,
+            } => {
+                let ExprKind::Call { func, args } = &base.kind else {
+                    self.err(
+                        Diagnostic::new(r(*index_span), "only a schedule call can be indexed")
+                            .with_label("not a vector")
+                            .with_hint(
+                                "`[i]` picks a component of a vector schedule, e.g. `Wv(mu)[1]`",
+                            ),
+                    );
+                    return (Expr::Const(0.0), Dim::Any);
+                };
+                match self.schedule_call(func, args, base.span, stage, Some((*index, *index_span)))
+                {
+                    Some(x) => x,
+                    None => (Expr::Const(0.0), Dim::Any),
+                }
+            }
+        }
+    }
+
+    fn not_constant(&mut self, span: Span, what: &str) {
+        self.err(
+            Diagnostic::new(r(span), format!("`{what}` is not a constant"))
+                .with_label("signals can't be read here")
+                .with_hint("vehicle parameters, breakpoints, ranges, gains and membership parameters are constants"),
+        );
+    }
+
+    fn binary(
+        &mut self,
+        op: ast::BinOp,
+        a: &'a ast::Expr,
+        b: &'a ast::Expr,
+        span: Span,
+        stage: Stage,
+    ) -> (Expr, Dim) {
+        let (x, da) = self.expr(a, stage);
+        let (y, db) = self.expr(b, stage);
+        let (irop, dim) = match op {
+            ast::BinOp::Add | ast::BinOp::Sub => {
+                if !da.fits(db) {
+                    let verb = if op == ast::BinOp::Add {
+                        "add"
+                    } else {
+                        "subtract"
+                    };
+                    self.err(
+                        Diagnostic::new(r(span), format!("cannot {verb} {db} and {da}"))
+                            .with_label("the two sides have different dimensions")
+                            .with_secondary(r(a.span), format!("this is in {da}"))
+                            .with_secondary(r(b.span), format!("this is in {db}"))
+                            .with_hint("both sides of `+` and `-` must have the same dimension"),
+                    );
+                }
+                let irop = if op == ast::BinOp::Add {
+                    ir::BinOp::Add
+                } else {
+                    ir::BinOp::Sub
+                };
+                (irop, da.join(db))
+            }
+            ast::BinOp::Mul => (ir::BinOp::Mul, da.times(db)),
+            ast::BinOp::Div => (ir::BinOp::Div, da.per(db)),
+            ast::BinOp::Pow => {
+                if !db.is_dimensionless() {
+                    self.err(
+                        Diagnostic::new(r(b.span), "exponent must be dimensionless")
+                            .with_label(format!("this is in {db}"))
+                            .with_hint("write the exponent as a plain number"),
+                    );
+                }
+                let dim = match (da, const_eval(&y)) {
+                    (Dim::Any, _) => Dim::Any,
+                    (d, _) if d == Dim::NONE => Dim::NONE,
+                    (d, Some(n)) if n.fract() == 0.0 && n.abs() <= 20.0 => d.powi(n as i32),
+                    (d, Some(0.5)) => d.sqrt(),
+                    (d, _) => {
+                        self.err(
+                            Diagnostic::new(r(span), format!("cannot raise {d} to this power"))
+                                .with_label("a dimensioned base needs a constant integer exponent")
+                                .with_hint("divide by a reference quantity first to make the base dimensionless"),
+                        );
+                        Dim::Any
+                    }
+                };
+                (ir::BinOp::Pow, dim)
+            }
+        };
+        (Expr::Binary(irop, Box::new(x), Box::new(y)), dim)
+    }
+
+    fn name(&mut self, id: &'a ast::Ident, stage: Stage) -> (Expr, Dim) {
+        let n = id.name.as_str();
+        if let Some(l) = self.lets.get(n).copied() {
+            if let Some(pos) = self.let_stack.iter().position(|x| *x == n) {
+                let mut cycle: Vec<String> = self.let_stack[pos..]
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect();
+                let mut key = cycle.clone();
+                key.sort();
+                if self.reported_cycles.insert(key) {
+                    cycle.push(n.to_string());
+                    self.err(
+                        Diagnostic::new(
+                            r(id.span),
+                            format!("definition cycle: {}", cycle.join(" -> ")),
+                        )
+                        .with_label(format!("`{n}` is used while it is being defined"))
+                        .with_secondary(r(l.name.span), format!("`{n}` is defined here"))
+                        .with_hint(
+                            "a `let` can't depend on itself, directly or through other lets",
+                        ),
+                    );
+                }
+                return (Expr::Const(0.0), Dim::Any);
+            }
+            self.let_stack.push(&l.name.name);
+            let out = self.expr(&l.expr, stage);
+            self.let_stack.pop();
+            return out;
+        }
+        if let Some(s) = Signal::ALL.iter().copied().find(|s| s.name() == n) {
+            if stage == Stage::Const {
+                self.not_constant(id.span, n);
+                return (Expr::Const(0.0), Dim::Any);
+            }
+            if written_at(s) >= stage.level() {
+                self.err(
+                    Diagnostic::new(r(id.span), format!("`{n}` is read before it is written"))
+                        .with_label(format!("read in {}", stage.describe()))
+                        .with_hint(format!(
+                            "`{n}` is written by {}; stages run in order and read only what earlier stages wrote",
+                            writer(s)
+                        )),
+                );
+                return (Expr::Const(0.0), signal_dim(s));
+            }
+            return (Expr::Signal(s), signal_dim(s));
+        }
+        match n {
+            "g" => return (Expr::Const(GRAVITY), Dim::M_PER_S2),
+            "pi" => return (Expr::Const(std::f64::consts::PI), Dim::NONE),
+            _ => {}
+        }
+        if let Some(ws) = WHEEL_SIGNALS.iter().find(|s| s.name() == n) {
+            self.err(
+                Diagnostic::new(r(id.span), format!("`{n}` is a per-wheel signal"))
+                    .with_label("needs a wheel")
+                    .with_hint(format!(
+                        "pick one wheel like `{}.fl` or add them up with `sum({})`",
+                        ws.name(),
+                        ws.name()
+                    )),
+            );
+            return (Expr::Const(0.0), wheel_signal_dim(*ws));
+        }
+        if self.schedules.contains_key(n) {
+            self.err(
+                Diagnostic::new(r(id.span), format!("schedule `{n}` needs an argument"))
+                    .with_label("a schedule is a function")
+                    .with_hint(format!("call it, e.g. `{n}(mu)`")),
+            );
+            return (Expr::Const(0.0), Dim::Any);
+        }
+        let mut candidates: Vec<&str> = Signal::ALL.iter().map(|s| s.name()).collect();
+        candidates.extend(CONSTANTS);
+        candidates.extend(WHEEL_SIGNALS.iter().map(|s| s.name()));
+        let lets: Vec<&str> = self.lets.keys().copied().collect();
+        candidates.extend(lets);
+        let hint = did_you_mean(n, candidates).unwrap_or_else(|| {
+            "names are signals (vx, yaw_rate, beta, mu, ...), constants (g, pi) and `let` definitions".into()
+        });
+        let label = if self.fuzzy.contains_key(n) {
+            "a fuzzy block, not a value"
+        } else {
+            "not a signal, constant or let"
+        };
+        self.err(
+            Diagnostic::new(r(id.span), format!("unknown name `{n}`"))
+                .with_label(label)
+                .with_hint(hint),
+        );
+        (Expr::Const(0.0), Dim::Any)
+    }
+
+    fn call(
+        &mut self,
+        func: &'a ast::Ident,
+        args: &'a [ast::Expr],
+        span: Span,
+        stage: Stage,
+    ) -> (Expr, Dim) {
+        let n = func.name.as_str();
+        if n == "sum" {
+            if args.len() != 1 {
+                self.arity(func, span, 1, args.len());
+                return (Expr::Const(0.0), Dim::Any);
+            }
+            let ExprKind::Name(arg) = &args[0].kind else {
+                self.err(
+                    Diagnostic::new(
+                        r(args[0].span),
+                        "`sum` takes the name of a per-wheel signal",
+                    )
+                    .with_label("not a per-wheel signal name")
+                    .with_hint("write e.g. `sum(fz)` for the sum over the four wheels"),
+                );
+                return (Expr::Const(0.0), Dim::Any);
+            };
+            let Some(ws) = WHEEL_SIGNALS.iter().copied().find(|s| s.name() == arg.name) else {
+                self.err(
+                    Diagnostic::new(
+                        r(arg.span),
+                        format!("`{}` is not a per-wheel signal", arg.name),
+                    )
+                    .with_label("can't sum this over the wheels")
+                    .with_hint(
+                        did_you_mean(&arg.name, WHEEL_SIGNALS.iter().map(|s| s.name()))
+                            .unwrap_or_else(|| "per-wheel signals are fz, mu, omega, alpha".into()),
+                    ),
+                );
+                return (Expr::Const(0.0), Dim::Any);
+            };
+            if stage == Stage::Const {
+                self.not_constant(span, &format!("sum({})", arg.name));
+                return (Expr::Const(0.0), Dim::Any);
+            }
+            return (Expr::Sum(ws), wheel_signal_dim(ws));
+        }
+        if let Some((_, f)) = FUNCS.iter().find(|(name, _)| *name == n) {
+            let f = *f;
+            let lowered: Vec<(Expr, Dim)> = args.iter().map(|a| self.expr(a, stage)).collect();
+            if lowered.len() != f.arity() {
+                self.arity(func, span, f.arity(), lowered.len());
+                return (Expr::Const(0.0), Dim::Any);
+            }
+            let dims: Vec<Dim> = lowered.iter().map(|(_, d)| *d).collect();
+            let dim = match f {
+                Func::Min | Func::Max | Func::Clamp | Func::Atan2 => {
+                    let mut joined = Dim::Any;
+                    for (i, d) in dims.iter().enumerate() {
+                        if !joined.fits(*d) {
+                            self.err(
+                                Diagnostic::new(
+                                    r(args[i].span),
+                                    format!("arguments of `{n}` have different dimensions"),
+                                )
+                                .with_label(format!("this is in {d}, the ones before in {joined}"))
+                                .with_hint(format!(
+                                    "every argument of `{n}` must have the same dimension"
+                                )),
+                            );
+                        }
+                        joined = joined.join(*d);
+                    }
+                    if f == Func::Atan2 {
+                        Dim::NONE
+                    } else {
+                        joined
+                    }
+                }
+                Func::Abs => dims[0],
+                Func::Sgn => Dim::NONE,
+                Func::Sqrt => dims[0].sqrt(),
+                Func::Atan | Func::Sin | Func::Cos | Func::Tan | Func::Exp => {
+                    if !dims[0].is_dimensionless() {
+                        self.err(
+                            Diagnostic::new(
+                                r(args[0].span),
+                                format!("`{n}` needs a dimensionless argument"),
+                            )
+                            .with_label(format!("this is in {}", dims[0]))
+                            .with_hint(
+                                "divide by a reference quantity, or use `atan2(y, x)` for a ratio",
+                            ),
+                        );
+                    }
+                    Dim::NONE
+                }
+            };
+            return (
+                Expr::Call(f, lowered.into_iter().map(|(e, _)| e).collect()),
+                dim,
+            );
+        }
+        if self.schedules.contains_key(n) {
+            return self
+                .schedule_call(func, args, span, stage, None)
+                .unwrap_or((Expr::Const(0.0), Dim::Any));
+        }
+        let mut candidates: Vec<&str> = FUNCS.iter().map(|(f, _)| *f).collect();
+        candidates.push("sum");
+        let scheds: Vec<&str> = self.schedules.keys().copied().collect();
+        candidates.extend(scheds);
+        let hint = did_you_mean(n, candidates).unwrap_or_else(|| {
+            "functions are min, max, abs, sgn, sqrt, atan, atan2, sin, cos, tan, exp, clamp, sum, and the schedules".into()
+        });
+        self.err(
+            Diagnostic::new(r(func.span), format!("unknown function or schedule `{n}`"))
+                .with_label("not defined")
+                .with_hint(hint),
+        );
+        for a in args {
+            self.expr(a, stage);
+        }
+        (Expr::Const(0.0), Dim::Any)
+    }
+
+    fn arity(&mut self, func: &ast::Ident, span: Span, expected: usize, found: usize) {
+        let plural = |n: usize| if n == 1 { "argument" } else { "arguments" };
+        self.err(
+            Diagnostic::new(
+                r(span),
+                format!(
+                    "`{}` takes {expected} {}, found {found}",
+                    func.name,
+                    plural(expected)
+                ),
+            )
+            .with_label(format!("called with {found} {}", plural(found)))
+            .with_hint(match func.name.as_str() {
+                "min" | "max" => "nest calls for more values, e.g. `min(a, min(b, c))`".to_string(),
+                "clamp" => "write `clamp(x, lo, hi)`".to_string(),
+                _ => format!("pass exactly {expected} {}", plural(expected)),
+            }),
+        );
+    }
+
+    /// A schedule call `S(arg)` or `S(arg)[i]`; `index` is `None` for a plain call.
+    fn schedule_call(
+        &mut self,
+        func: &'a ast::Ident,
+        args: &'a [ast::Expr],
+        span: Span,
+        stage: Stage,
+        index: Option<(usize, Span)>,
+    ) -> Option<(Expr, Dim)> {
+        let n = func.name.as_str();
+        let Some(info) = self.schedules.get(n) else {
+            self.err(
+                Diagnostic::new(r(func.span), format!("unknown schedule `{n}`"))
+                    .with_label("only schedules have components")
+                    .maybe_hint(did_you_mean(n, self.schedules.keys().copied())),
+            );
+            return None;
+        };
+        let (sched, width, param_dim) = (info.index, info.width, info.param_dim);
+        let value_dims = info.value_dims.clone();
+        if args.len() != 1 {
+            self.arity(func, span, 1, args.len());
+            return None;
+        }
+        let (arg, d) = self.expr(&args[0], stage);
+        if !d.fits(param_dim) {
+            self.err(
+                Diagnostic::new(
+                    r(args[0].span),
+                    format!("wrong dimension for the argument of `{n}`"),
+                )
+                .with_label(format!(
+                    "this is in {d}, the breakpoints are in {param_dim}"
+                ))
+                .with_hint("pass the quantity the schedule's breakpoints are written in"),
+            );
+        }
+        if stage == Stage::Const {
+            self.not_constant(span, n);
+            return None;
+        }
+        let component = match index {
+            Some((i, ispan)) => {
+                if i >= width {
+                    self.err(
+                        Diagnostic::new(r(ispan), format!("schedule `{n}` has no component {i}"))
+                            .with_label(format!(
+                                "`{n}` has {width} component{}",
+                                if width == 1 { "" } else { "s" }
+                            ))
+                            .with_hint(format!(
+                                "components count from 0 to {}",
+                                width.saturating_sub(1)
+                            )),
+                    );
+                    return None;
+                }
+                i
+            }
+            None if width == 1 => 0,
+            None => {
+                self.err(
+                    Diagnostic::new(r(span), format!("schedule `{n}` has {width} components"))
+                        .with_label("a vector where a number is needed")
+                        .with_hint(format!(
+                            "pick one component, e.g. `{n}({})[0]`",
+                            source_hint(&args[0])
+                        )),
+                );
+                return None;
+            }
+        };
+        Some((
+            Expr::Schedule {
+                schedule: sched,
+                component,
+                arg: Box::new(arg),
+            },
+            value_dims.get(component).copied().unwrap_or(Dim::Any),
+        ))
+    }
+
+    /// A constant expression: value in SI and its dimension (checked against `expected`).
+    fn constant(&mut self, e: &'a ast::Expr, expected: Dim, what: &str) -> Option<(f64, Dim)> {
+        let before = self.errors.len();
+        let (x, d) = self.expr(e, Stage::Const);
+        if self.errors.len() > before {
+            return None;
+        }
+        if !self.expect_dim(e.span, d, expected, what) {
+            return None;
+        }
+        match const_eval(&x) {
+            Some(v) if v.is_finite() => Some((v, d)),
+            _ => {
+                self.err(
+                    Diagnostic::new(r(e.span), format!("{what} is not a finite number"))
+                        .with_label("evaluates to infinity or NaN")
+                        .with_hint("check for a division by zero"),
+                );
+                None
+            }
+        }
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Vehicle
+
+    fn vehicle(&mut self, b: &'a ast::Block) -> Option<ir::Vehicle> {
+        const TOP: [(&str, Dim, f64, f64, &str); 9] = [
+            ("mass", Dim::KG, 50.0, 1e5, "1411 kg"),
+            ("yaw_inertia", Dim::KG_M2, 10.0, 1e6, "2031.4 kg*m^2"),
+            ("cg_height", Dim::M, 0.05, 5.0, "0.54 m"),
+            ("cg_to_front", Dim::M, 0.05, 10.0, "1.04 m"),
+            ("cg_to_rear", Dim::M, 0.05, 10.0, "1.56 m"),
+            ("track", Dim::M, 0.3, 5.0, "1.48 m"),
+            ("wheel_radius", Dim::M, 0.05, 2.0, "0.3 m"),
+            (
+                "cornering_stiffness",
+                Dim::NONE,
+                0.0,
+                0.0,
+                "{ front 110 kN/rad; rear 95 kN/rad }",
+            ),
+            (
+                "motor",
+                Dim::NONE,
+                0.0,
+                0.0,
+                "{ peak_torque 340 N*m; peak_power 28 kW; max_speed 1200 rpm }",
+            ),
+        ];
+        const STIFF: [(&str, Dim, f64, f64, &str); 2] = [
+            ("front", Dim::N, 1e3, 1e7, "110 kN/rad"),
+            ("rear", Dim::N, 1e3, 1e7, "95 kN/rad"),
+        ];
+        const MOTOR: [(&str, Dim, f64, f64, &str); 3] = [
+            ("peak_torque", Dim::NM, 1.0, 1e5, "340 N*m"),
+            ("peak_power", Dim::W, 100.0, 1e7, "28 kW"),
+            ("max_speed", Dim::PER_S, 1.0, 1e4, "1200 rpm"),
+        ];
+        let top = self.params(b, "vehicle", &TOP);
+        let mut stiff = HashMap::new();
+        let mut motor = HashMap::new();
+        for e in &b.entries {
+            if let ast::EntryValue::Block(inner) = &e.value {
+                match e.key.name.as_str() {
+                    "cornering_stiffness" => {
+                        stiff = self.params(inner, "cornering_stiffness", &STIFF)
+                    }
+                    "motor" => motor = self.params(inner, "motor", &MOTOR),
+                    _ => {}
+                }
+            }
+        }
+        let get = |m: &HashMap<&str, f64>, k: &str| m.get(k).copied();
+        let v = ir::Vehicle {
+            mass: get(&top, "mass")?,
+            yaw_inertia: get(&top, "yaw_inertia")?,
+            cg_height: get(&top, "cg_height")?,
+            cg_to_front: get(&top, "cg_to_front")?,
+            cg_to_rear: get(&top, "cg_to_rear")?,
+            track: get(&top, "track")?,
+            wheel_radius: get(&top, "wheel_radius")?,
+            cornering_stiffness_front: get(&stiff, "front")?,
+            cornering_stiffness_rear: get(&stiff, "rear")?,
+            motor: ir::Motor {
+                peak_torque: get(&motor, "peak_torque")?,
+                peak_power: get(&motor, "peak_power")?,
+                max_speed: get(&motor, "max_speed")?,
+            },
+        };
+        Some(v)
+    }
+
+    /// Read `key value` entries against a parameter table: unknown, duplicate, missing, wrong
+    /// dimension, implausible. Blocks named in the table are only checked for presence here.
+    fn params(
+        &mut self,
+        b: &'a ast::Block,
+        what: &str,
+        table: &[(&'static str, Dim, f64, f64, &str)],
+    ) -> HashMap<&'static str, f64> {
+        let mut seen: HashMap<&str, Span> = HashMap::new();
+        let mut out = HashMap::new();
+        for e in &b.entries {
+            let k = e.key.name.as_str();
+            let Some(&(name, dim, lo, hi, example)) = table.iter().find(|p| p.0 == k) else {
+                let hint = did_you_mean(k, table.iter().map(|p| p.0)).unwrap_or_else(|| {
+                    format!(
+                        "`{what}` takes {}",
+                        table
+                            .iter()
+                            .map(|p| format!("`{}`", p.0))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                });
+                self.err(
+                    Diagnostic::new(r(e.key.span), format!("unknown {what} parameter `{k}`"))
+                        .with_label("not a parameter here")
+                        .with_hint(hint),
+                );
+                continue;
+            };
+            if let Some(first) = seen.get(k) {
+                self.err(
+                    Diagnostic::new(r(e.key.span), format!("duplicate {what} parameter `{k}`"))
+                        .with_label("given again here")
+                        .with_secondary(r(*first), "first given here")
+                        .with_hint("give each parameter once"),
+                );
+                continue;
+            }
+            seen.insert(name, e.key.span);
+            let is_block = example.starts_with('{');
+            match (&e.value, is_block) {
+                (ast::EntryValue::Block(_), true) => {}
+                (ast::EntryValue::Expr(x), true) => self.err(
+                    Diagnostic::new(r(x.span), format!("`{k}` takes a block"))
+                        .with_label("expected `{ ... }`")
+                        .with_hint(format!("write `{k} {example}`")),
+                ),
+                (ast::EntryValue::Block(inner), false) => self.err(
+                    Diagnostic::new(r(inner.span), format!("`{k}` takes a value, not a block"))
+                        .with_label("unexpected block")
+                        .with_hint(format!("write `{k} {example}`")),
+                ),
+                (ast::EntryValue::Expr(x), false) => {
+                    let label = format!("`{k}`");
+                    if let Some((v, _)) = self.constant(x, dim, &label) {
+                        if v <= 0.0 {
+                            let mut d =
+                                Diagnostic::new(r(x.span), format!("`{k}` must be positive"))
+                                    .with_label(format!("this is {}", show(v)));
+                            d = if what == "cornering_stiffness" {
+                                d.with_hint("cornering stiffnesses are taken positive: N/rad per axle, both tyres together")
+                            } else {
+                                d.with_hint(format!("a typical value is `{k} {example}`"))
+                            };
+                            self.err(d);
+                        } else if v < lo || v > hi {
+                            self.err(
+                                Diagnostic::new(
+                                    r(x.span),
+                                    format!("implausible {what} parameter `{k}`"),
+                                )
+                                .with_label(format!(
+                                    "{} {} is outside [{}, {}]",
+                                    show(v),
+                                    si_unit(dim),
+                                    show(lo),
+                                    show(hi)
+                                ))
+                                .with_hint(format!(
+                                    "check the unit; a typical value is `{k} {example}`"
+                                )),
+                            );
+                        } else {
+                            out.insert(name, v);
+                        }
+                    }
+                }
+            }
+        }
+        for &(name, _, _, _, example) in table {
+            if !seen.contains_key(name) {
+                let kw_span = if what == "vehicle" {
+                    head(b.span, "vehicle")
+                } else {
+                    r(b.span)
+                };
+                self.err(
+                    Diagnostic::new(kw_span, format!("missing {what} parameter `{name}`"))
+                        .with_label(format!("`{name}` is required"))
+                        .with_hint(format!("add `{name} {example}`")),
+                );
+            }
+        }
+        out
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Reference, schedules
+
+    fn reference(&mut self, x: &'a ast::Reference) -> ir::Reference {
+        let mut out = ir::Reference {
+            yaw_rate_limit: None,
+            sideslip_limit: None,
+        };
+        let mut seen: HashMap<&str, Span> = HashMap::new();
+        for l in &x.limits {
+            let t = l.target.name.as_str();
+            let (dim, what) = match t {
+                "yaw_rate" => (Dim::PER_S, "the yaw-rate limit"),
+                "sideslip" => (Dim::NONE, "the sideslip limit"),
+                _ => {
+                    self.err(
+                        Diagnostic::new(r(l.target.span), format!("unknown limit `{t}`"))
+                            .with_label("the reference limits `yaw_rate` and `sideslip`")
+                            .maybe_hint(did_you_mean(t, ["yaw_rate", "sideslip"])),
+                    );
+                    self.expr(&l.expr, Stage::Reference);
+                    continue;
+                }
+            };
+            if let Some(first) = seen.get(t) {
+                self.err(
+                    Diagnostic::new(r(l.target.span), format!("duplicate limit `{t}`"))
+                        .with_label("limited again here")
+                        .with_secondary(r(*first), "first limit here")
+                        .with_hint("give each limit once"),
+                );
+                continue;
+            }
+            seen.insert(t, l.target.span);
+            let (e, d) = self.expr(&l.expr, Stage::Reference);
+            self.expect_dim(l.expr.span, d, dim, what);
+            if t == "yaw_rate" {
+                out.yaw_rate_limit = Some(e);
+            } else {
+                out.sideslip_limit = Some(e);
+            }
+        }
+        out
+    }
+
+    fn schedule(&mut self, s: &'a ast::Schedule, index: usize) -> Option<ir::Schedule> {
+        let param = s.param.name.as_str();
+        let param_dim = Signal::ALL
+            .iter()
+            .find(|x| x.name() == param)
+            .map(|x| signal_dim(*x))
+            .or_else(|| {
+                WHEEL_SIGNALS
+                    .iter()
+                    .find(|x| x.name() == param)
+                    .map(|x| wheel_signal_dim(*x))
+            })
+            .unwrap_or(Dim::Any);
+        let before = self.errors.len();
+        if s.entries.is_empty() {
+            self.err(
+                Diagnostic::new(
+                    head(s.span, "schedule"),
+                    format!("schedule `{}` has no breakpoints", s.name.name),
+                )
+                .with_label("empty schedule")
+                .with_hint("write at least one `x => value` entry"),
+            );
+        }
+        let mut breakpoints: Vec<f64> = Vec::new();
+        let mut values: Vec<Vec<f64>> = Vec::new();
+        let mut dims: Vec<Dim> = Vec::new();
+        let mut width: Option<(usize, Span)> = None;
+        let mut last: Option<(f64, Span)> = None;
+        for e in &s.entries {
+            let at = self.constant(&e.at, param_dim, "a breakpoint");
+            if let Some((x, _)) = at {
+                if let Some((prev, pspan)) = last {
+                    if x <= prev {
+                        self.err(
+                            Diagnostic::new(r(e.at.span), "schedule breakpoints must increase")
+                                .with_label(format!(
+                                    "{} is not greater than {}",
+                                    show(x),
+                                    show(prev)
+                                ))
+                                .with_secondary(r(pspan), "previous breakpoint")
+                                .with_hint(
+                                    "list breakpoints in strictly increasing order, each once",
+                                ),
+                        );
+                    }
+                }
+                last = Some((x, e.at.span));
+                breakpoints.push(x);
+            }
+            let comps: Vec<&ast::Expr> = match &e.value {
+                ast::Value::Scalar(x) => vec![x],
+                ast::Value::Vector(xs, _) => xs.iter().collect(),
+            };
+            match width {
+                None => width = Some((comps.len(), e.value.span())),
+                Some((w, first)) if w != comps.len() => {
+                    self.err(
+                        Diagnostic::new(
+                            r(e.value.span()),
+                            format!("schedule `{}` mixes value sizes", s.name.name),
+                        )
+                        .with_label(format!(
+                            "{} component{} here",
+                            comps.len(),
+                            if comps.len() == 1 { "" } else { "s" }
+                        ))
+                        .with_secondary(r(first), format!("{w} here"))
+                        .with_hint("every value of a schedule has the same number of components"),
+                    );
+                    continue;
+                }
+                _ => {}
+            }
+            let mut row = Vec::new();
+            for (i, c) in comps.iter().enumerate() {
+                let expected = dims.get(i).copied().unwrap_or(Dim::Any);
+                if let Some((v, d)) = self.constant(c, expected, "a schedule value") {
+                    row.push(v);
+                    if i >= dims.len() {
+                        dims.push(d);
+                    } else {
+                        dims[i] = dims[i].join(d);
+                    }
+                }
+            }
+            values.push(row);
+        }
+        let width = width.map(|w| w.0).unwrap_or(1);
+        dims.resize(width, Dim::Any);
+        self.schedules.entry(&s.name.name).or_insert(ScheduleInfo {
+            index,
+            width,
+            param_dim,
+            value_dims: dims,
+        });
+        if self.errors.len() > before {
+            return None;
+        }
+        Some(ir::Schedule {
+            name: s.name.name.clone(),
+            description: s
+                .description
+                .as_ref()
+                .map(|d| d.text.clone())
+                .unwrap_or_default(),
+            breakpoints,
+            values,
+        })
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Fuzzy systems
+
+    fn fuzzy_block(&mut self, f: &'a ast::Fuzzy, stage: Stage) -> (ir::FuzzySystem, Dim) {
+        let block = f.name.name.as_str();
+        let mut inputs: Vec<&ast::Variable> = Vec::new();
+        let mut output: Option<&ast::Variable> = None;
+        let mut default_terms: Option<&ast::Terms> = None;
+        let mut own_terms: HashMap<&str, &ast::Terms> = HashMap::new();
+        let mut var_names: HashMap<&str, Span> = HashMap::new();
+        let mut settings: HashMap<&'static str, Span> = HashMap::new();
+        let mut and = ir::AndOp::Min;
+        let mut implication = ir::Implication::Min;
+        let aggregation = ir::Aggregation::Max;
+        let mut defuzzifier = ir::Defuzzifier::Centroid { resolution: 100 };
+        for item in &f.items {
+            match item {
+                ast::FuzzyItem::Input(v) | ast::FuzzyItem::Output(v) => {
+                    if let Some(first) = var_names.get(v.name.name.as_str()) {
+                        self.err(
+                            Diagnostic::new(
+                                r(v.name.span),
+                                format!(
+                                    "duplicate variable `{}` in fuzzy block `{block}`",
+                                    v.name.name
+                                ),
+                            )
+                            .with_label("declared again here")
+                            .with_secondary(r(*first), "first declared here")
+                            .with_hint(
+                                "inputs and the output of a fuzzy block need distinct names",
+                            ),
+                        );
+                        continue;
+                    }
+                    var_names.insert(&v.name.name, v.name.span);
+                    if matches!(item, ast::FuzzyItem::Input(_)) {
+                        inputs.push(v);
+                    } else if let Some(first) = output {
+                        self.err(
+                            Diagnostic::new(
+                                head(v.span, "output"),
+                                format!("fuzzy block `{block}` has two outputs"),
+                            )
+                            .with_label("second output")
+                            .with_secondary(r(first.name.span), "first output")
+                            .with_hint("a fuzzy system has one output; split it into two blocks"),
+                        );
+                    } else {
+                        output = Some(v);
+                    }
+                }
+                ast::FuzzyItem::Terms(t) => match &t.target {
+                    None => {
+                        if self.once(&mut settings, "terms", t.span) {
+                            default_terms = Some(t);
+                        }
+                    }
+                    Some(target) => {
+                        if let Some(first) = own_terms.get(target.name.as_str()) {
+                            let first: &ast::Terms = first;
+                            self.err(
+                                Diagnostic::new(
+                                    r(target.span),
+                                    format!("duplicate terms for `{}`", target.name),
+                                )
+                                .with_label("given again here")
+                                .with_secondary(head(first.span, "terms"), "first given here")
+                                .with_hint("give each variable's terms once"),
+                            );
+                        } else {
+                            own_terms.insert(&target.name, t);
+                        }
+                    }
+                },
+                ast::FuzzyItem::Setting(s) => {
+                    let kw = s.kind.keyword();
+                    if !self.once(&mut settings, kw, s.span) {
+                        continue;
+                    }
+                    let v = s.value.name.as_str();
+                    let options: &[&str] = match s.kind {
+                        ast::SettingKind::And | ast::SettingKind::Implication => {
+                            &["min", "product"]
+                        }
+                        ast::SettingKind::Aggregation => &["max"],
+                    };
+                    if !options.contains(&v) {
+                        self.err(
+                            Diagnostic::new(
+                                r(s.value.span),
+                                format!("unknown `{kw}` operator `{v}`"),
+                            )
+                            .with_label(format!("expected {}", options.join(" or ")))
+                            .maybe_hint(did_you_mean(v, options.iter().copied())),
+                        );
+                        continue;
+                    }
+                    match (s.kind, v) {
+                        (ast::SettingKind::And, "product") => and = ir::AndOp::Product,
+                        (ast::SettingKind::Implication, "product") => {
+                            implication = ir::Implication::Product
+                        }
+                        _ => {}
+                    }
+                }
+                ast::FuzzyItem::Defuzzifier(d) => {
+                    if !self.once(&mut settings, "defuzzifier", d.span) {
+                        continue;
+                    }
+                    match d.method.name.as_str() {
+                        "centroid" => {
+                            let mut resolution = 100;
+                            if let Some(e) = &d.resolution {
+                                if let Some((v, _)) = self.constant(e, Dim::NONE, "the resolution")
+                                {
+                                    if v.fract() != 0.0 || !(2.0..=100_000.0).contains(&v) {
+                                        self.err(
+                                            Diagnostic::new(r(e.span), "resolution must be a whole number from 2 to 100000")
+                                                .with_label(format!("this is {}", show(v)))
+                                                .with_hint("fuzzylite's default is 100 samples"),
+                                        );
+                                    } else {
+                                        resolution = v as u32;
+                                    }
+                                }
+                            }
+                            defuzzifier = ir::Defuzzifier::Centroid { resolution };
+                        }
+                        "weighted_average" => {
+                            if let Some(e) = &d.resolution {
+                                self.err(
+                                    Diagnostic::new(
+                                        r(e.span),
+                                        "`weighted_average` takes no resolution",
+                                    )
+                                    .with_label("only `centroid` samples the universe")
+                                    .with_hint("remove `resolution ...`"),
+                                );
+                            }
+                            defuzzifier = ir::Defuzzifier::WeightedAverage;
+                        }
+                        other => self.err(
+                            Diagnostic::new(
+                                r(d.method.span),
+                                format!("unknown defuzzifier `{other}`"),
+                            )
+                            .with_label("expected centroid or weighted_average")
+                            .maybe_hint(did_you_mean(other, ["centroid", "weighted_average"])),
+                        ),
+                    }
+                }
+                ast::FuzzyItem::Table(_) | ast::FuzzyItem::If(_) => {}
+            }
+        }
+        if inputs.is_empty() {
+            self.err(
+                Diagnostic::new(
+                    r(f.name.span),
+                    format!("fuzzy block `{block}` has no inputs"),
+                )
+                .with_label("no `input` declared")
+                .with_hint("declare `input NAME = EXPR over [lo, hi]`"),
+            );
+        }
+        if output.is_none() {
+            self.err(
+                Diagnostic::new(
+                    r(f.name.span),
+                    format!("fuzzy block `{block}` has no output"),
+                )
+                .with_label("no `output` declared")
+                .with_hint("declare `output NAME over [lo, hi]`"),
+            );
+        }
+
+        for (name, t) in &own_terms {
+            if !var_names.contains_key(name) {
+                let target = t.target.as_ref().expect("own terms have a target");
+                self.err(
+                    Diagnostic::new(
+                        r(target.span),
+                        format!("`{name}` is not a variable of `{block}`"),
+                    )
+                    .with_label("no input or output of this name")
+                    .maybe_hint(did_you_mean(name, var_names.keys().copied())),
+                );
+            }
+        }
+        let ir_inputs: Vec<ir::FuzzyInput> = inputs
+            .iter()
+            .map(|v| {
+                let terms = own_terms
+                    .get(v.name.name.as_str())
+                    .copied()
+                    .or(default_terms);
+                self.fuzzy_input(v, terms, stage)
+            })
+            .collect();
+        let (ir_output, output_dim) = match output {
+            Some(v) => {
+                let terms = own_terms
+                    .get(v.name.name.as_str())
+                    .copied()
+                    .or(default_terms);
+                self.fuzzy_output(v, terms)
+            }
+            None => (
+                ir::FuzzyOutput {
+                    name: String::new(),
+                    universe: [0.0, 1.0],
+                    range: [0.0, 1.0],
+                    terms: Vec::new(),
+                },
+                Dim::Any,
+            ),
+        };
+
+        // Rules.
+        let mut rules: Vec<ir::Rule> = Vec::new();
+        let mut seen: HashMap<Vec<usize>, Span> = HashMap::new();
+        let input_names: Vec<&str> = inputs.iter().map(|v| v.name.name.as_str()).collect();
+        for item in &f.items {
+            match item {
+                ast::FuzzyItem::Table(t) => self.table(
+                    t,
+                    block,
+                    &input_names,
+                    &ir_inputs,
+                    output,
+                    &ir_output,
+                    &mut rules,
+                    &mut seen,
+                ),
+                ast::FuzzyItem::If(rule) => self.if_rule(
+                    rule,
+                    &input_names,
+                    &ir_inputs,
+                    output,
+                    &ir_output,
+                    &mut rules,
+                    &mut seen,
+                ),
+                _ => {}
+            }
+        }
+        let has_rule_items = f
+            .items
+            .iter()
+            .any(|i| matches!(i, ast::FuzzyItem::Table(_) | ast::FuzzyItem::If(_)));
+        if !has_rule_items {
+            self.err(
+                Diagnostic::new(
+                    r(f.name.span),
+                    format!("fuzzy block `{block}` has no rules"),
+                )
+                .with_label("no `rules` table and no `if` rule")
+                .with_hint("add a `rules OUT[ROW, COLUMN] { ... }` table"),
+            );
+        }
+        (
+            ir::FuzzySystem {
+                name: block.to_string(),
+                description: f
+                    .description
+                    .as_ref()
+                    .map(|d| d.text.clone())
+                    .unwrap_or_default(),
+                inputs: ir_inputs,
+                output: ir_output,
+                rules,
+                and,
+                implication,
+                aggregation,
+                defuzzifier,
+            },
+            output_dim,
+        )
+    }
+
+    /// Records a once-only setting; reports a duplicate and returns false.
+    fn once(
+        &mut self,
+        seen: &mut HashMap<&'static str, Span>,
+        what: &'static str,
+        span: Span,
+    ) -> bool {
+        if let Some(first) = seen.get(what) {
+            self.err(
+                Diagnostic::new(head(span, what), format!("duplicate `{what}`"))
+                    .with_label("given again here")
+                    .with_secondary(head(*first, what), "first given here")
+                    .with_hint(format!("give `{what}` once per block")),
+            );
+            return false;
+        }
+        seen.insert(what, span);
+        true
+    }
+
+    fn fuzzy_input(
+        &mut self,
+        v: &'a ast::Variable,
+        default_terms: Option<&'a ast::Terms>,
+        stage: Stage,
+    ) -> ir::FuzzyInput {
+        let (expr, dim) = match &v.expr {
+            Some(e) => self.expr(e, stage),
+            None => self.name(&v.name, stage),
+        };
+        let span_of_expr = v.expr.as_ref().map(|e| e.span).unwrap_or(v.name.span);
+        let (range, rdim) = self
+            .range_lit(&v.range, "the input range")
+            .unwrap_or(([0.0, 1.0], Dim::Any));
+        if !rdim.fits(dim) {
+            self.err(
+                Diagnostic::new(
+                    r(v.range.span),
+                    format!("wrong dimension for the range of input `{}`", v.name.name),
+                )
+                .with_label(format!("this range is in {rdim}"))
+                .with_secondary(r(span_of_expr), format!("the input is in {dim}"))
+                .with_hint("give the range in the unit of the input's quantity"),
+            );
+        }
+        let universe = self.universe(v).unwrap_or(range);
+        let terms = self.terms_for(v, default_terms, universe);
+        ir::FuzzyInput {
+            name: v.name.name.clone(),
+            expr,
+            range,
+            universe,
+            terms,
+        }
+    }
+
+    fn fuzzy_output(
+        &mut self,
+        v: &'a ast::Variable,
+        default_terms: Option<&'a ast::Terms>,
+    ) -> (ir::FuzzyOutput, Dim) {
+        let (range, rdim) = self
+            .range_lit(&v.range, "the output range")
+            .unwrap_or(([0.0, 1.0], Dim::Any));
+        let universe = self.universe(v).unwrap_or(range);
+        let terms = self.terms_for(v, default_terms, universe);
+        (
+            ir::FuzzyOutput {
+                name: v.name.name.clone(),
+                universe,
+                range,
+                terms,
+            },
+            rdim,
+        )
+    }
+
+    fn universe(&mut self, v: &'a ast::Variable) -> Option<[f64; 2]> {
+        let u = v.universe.as_ref()?;
+        let (x, d) = self.range_lit(u, "the universe")?;
+        if !d.is_dimensionless() {
+            self.err(
+                Diagnostic::new(r(u.span), "the universe takes no unit")
+                    .with_label(format!("this is in {d}"))
+                    .with_hint("the universe is the normalised scale the terms live on, e.g. `universe [-3, 3]`; put the physical unit on `over`"),
+            );
+        }
+        Some(x)
+    }
+
+    /// `[lo, hi] unit` → SI values, checking emptiness and order.
+    fn range_lit(&mut self, rl: &'a ast::RangeLit, what: &str) -> Option<([f64; 2], Dim)> {
+        let unit = match &rl.unit {
+            Some(u) => match parse_unit(&u.text) {
+                Some(x) => Some((x, u.span)),
+                None => {
+                    self.err(
+                        Diagnostic::new(r(u.span), format!("unknown unit `{}`", u.text))
+                            .with_label("not a unit"),
+                    );
+                    return None;
+                }
+            },
+            None => None,
+        };
+        let mut vals = [0.0; 2];
+        let mut dim = Dim::Any;
+        for (i, e) in [&rl.lo, &rl.hi].into_iter().enumerate() {
+            let (v, d) = self.constant(e, dim, what)?;
+            if let Some(((f, ud), uspan)) = unit {
+                if d != Dim::Any {
+                    self.err(
+                        Diagnostic::new(r(e.span), "unit given twice")
+                            .with_label("this bound has its own unit")
+                            .with_secondary(r(uspan), "and the range has one")
+                            .with_hint("write the unit once, after the closing `]`"),
+                    );
+                    return None;
+                }
+                vals[i] = v * f;
+                dim = ud;
+            } else {
+                vals[i] = v;
+                dim = dim.join(d);
+            }
+        }
+        if vals[0] == vals[1] {
+            self.err(
+                Diagnostic::new(r(rl.span), format!("empty range in {what}"))
+                    .with_label(format!("both ends are {}", show(vals[0])))
+                    .with_hint("a range needs lo < hi"),
+            );
+            return None;
+        }
+        if vals[0] > vals[1] {
+            self.err(
+                Diagnostic::new(r(rl.span), format!("inverted range in {what}"))
+                    .with_label(format!(
+                        "{} is greater than {}",
+                        show(vals[0]),
+                        show(vals[1])
+                    ))
+                    .with_hint(format!(
+                        "write it as [{}, {}]",
+                        show(vals[1]),
+                        show(vals[0])
+                    )),
+            );
+            return None;
+        }
+        Some((vals, dim))
+    }
+
+    fn terms_for(
+        &mut self,
+        v: &'a ast::Variable,
+        default_terms: Option<&'a ast::Terms>,
+        universe: [f64; 2],
+    ) -> Vec<ir::Term> {
+        let Some(t) = default_terms else {
+            self.err(
+                Diagnostic::new(r(v.name.span), format!("no terms for `{}`", v.name.name))
+                    .with_label("this variable has no linguistic terms")
+                    .with_hint(
+                        "add `terms uniform` (the seven NB..PB) to the variable or to the block",
+                    ),
+            );
+            return Vec::new();
+        };
+        let mut out: Vec<ir::Term> = Vec::new();
+        let mut names: HashMap<&str, Span> = HashMap::new();
+        let mut dup = |c: &mut Checker<'a>, id: &'a ast::Ident| -> bool {
+            if let Some(first) = names.get(id.name.as_str()) {
+                c.err(
+                    Diagnostic::new(r(id.span), format!("duplicate term `{}`", id.name))
+                        .with_label("defined again here")
+                        .with_secondary(r(*first), "first defined here")
+                        .with_hint("each term of a variable needs its own name"),
+                );
+                return true;
+            }
+            names.insert(&id.name, id.span);
+            false
+        };
+        match &t.kind {
+            ast::TermsKind::Uniform(ids) => {
+                let list: Vec<(String, Option<&ast::Ident>)> = if ids.is_empty() {
+                    DEFAULT_TERMS
+                        .iter()
+                        .map(|s| (s.to_string(), None))
+                        .collect()
+                } else {
+                    ids.iter().map(|i| (i.name.clone(), Some(i))).collect()
+                };
+                if list.len() < 2 {
+                    self.err(
+                        Diagnostic::new(r(t.span), "`uniform` needs at least two terms")
+                            .with_label("one term can't partition a universe")
+                            .with_hint("list two or more names, or none for the seven NB..PB"),
+                    );
+                    return Vec::new();
+                }
+                for (_, id) in &list {
+                    if let Some(id) = id {
+                        dup(self, id);
+                    }
+                }
+                let n = list.len();
+                let step = (universe[1] - universe[0]) / (n - 1) as f64;
+                let c = |i: usize| universe[0] + step * i as f64;
+                for (i, (name, _)) in list.into_iter().enumerate() {
+                    let membership = if i == 0 {
+                        ir::Membership::ShoulderLeft { a: c(0), b: c(1) }
+                    } else if i == n - 1 {
+                        ir::Membership::ShoulderRight {
+                            a: c(n - 2),
+                            b: c(n - 1),
+                        }
+                    } else {
+                        ir::Membership::Triangle {
+                            a: c(i - 1),
+                            b: c(i),
+                            c: c(i + 1),
+                        }
+                    };
+                    out.push(ir::Term { name, membership });
+                }
+            }
+            ast::TermsKind::Explicit { terms, .. } => {
+                if terms.is_empty() {
+                    self.err(
+                        Diagnostic::new(r(t.span), "empty term set")
+                            .with_label("no terms inside `{ }`")
+                            .with_hint("define terms like `Z triangle(-1, 0, 1)`"),
+                    );
+                }
+                for td in terms {
+                    if dup(self, &td.name) {
+                        continue;
+                    }
+                    if let Some(m) = self.membership(td, universe) {
+                        out.push(ir::Term {
+                            name: td.name.name.clone(),
+                            membership: m,
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn membership(&mut self, td: &'a ast::TermDef, universe: [f64; 2]) -> Option<ir::Membership> {
+        const SHAPES: [(&str, usize, &str); 5] = [
+            ("triangle", 3, "triangle(a, b, c)"),
+            ("trapezoid", 4, "trapezoid(a, b, c, d)"),
+            ("gaussian", 2, "gaussian(mean, sigma)"),
+            ("shoulder_left", 2, "shoulder_left(a, b)"),
+            ("shoulder_right", 2, "shoulder_right(a, b)"),
+        ];
+        let shape = td.shape.name.as_str();
+        let Some(&(_, arity, usage)) = SHAPES.iter().find(|s| s.0 == shape) else {
+            self.err(
+                Diagnostic::new(r(td.shape.span), format!("unknown membership function `{shape}`"))
+                    .with_label("not a membership shape")
+                    .with_hint(did_you_mean(shape, SHAPES.iter().map(|s| s.0)).unwrap_or_else(|| {
+                        "shapes are triangle, trapezoid, gaussian, shoulder_left, shoulder_right".into()
+                    })),
+            );
+            return None;
+        };
+        if td.args.len() != arity {
+            self.err(
+                Diagnostic::new(
+                    r(td.span),
+                    format!(
+                        "`{shape}` takes {arity} parameters, found {}",
+                        td.args.len()
+                    ),
+                )
+                .with_label("wrong number of parameters")
+                .with_hint(format!("write `{usage}`")),
+            );
+            return None;
+        }
+        let mut p = Vec::new();
+        for a in &td.args {
+            p.push(self.constant(a, Dim::NONE, "a membership parameter")?.0);
+        }
+        let bad = |c: &mut Checker, msg: &str| {
+            c.err(
+                Diagnostic::new(
+                    r(td.span),
+                    format!("invalid `{shape}` for term `{}`", td.name.name),
+                )
+                .with_label(msg.to_string())
+                .with_hint(format!("write `{usage}`")),
+            );
+        };
+        let (m, support) = match shape {
+            "triangle" => {
+                if !(p[0] <= p[1] && p[1] <= p[2] && p[0] < p[2]) {
+                    bad(self, "needs a <= b <= c and a < c");
+                    return None;
+                }
+                (
+                    ir::Membership::Triangle {
+                        a: p[0],
+                        b: p[1],
+                        c: p[2],
+                    },
+                    (p[0], p[2]),
+                )
+            }
+            "trapezoid" => {
+                if !(p[0] <= p[1] && p[1] <= p[2] && p[2] <= p[3] && p[0] < p[3]) {
+                    bad(self, "needs a <= b <= c <= d and a < d");
+                    return None;
+                }
+                (
+                    ir::Membership::Trapezoid {
+                        a: p[0],
+                        b: p[1],
+                        c: p[2],
+                        d: p[3],
+                    },
+                    (p[0], p[3]),
+                )
+            }
+            "gaussian" => {
+                if p[1] <= 0.0 {
+                    bad(self, "sigma must be positive");
+                    return None;
+                }
+                (
+                    ir::Membership::Gaussian {
+                        mean: p[0],
+                        sigma: p[1],
+                    },
+                    (p[0] - 4.0 * p[1], p[0] + 4.0 * p[1]),
+                )
+            }
+            "shoulder_left" => {
+                if p[0] >= p[1] {
+                    bad(self, "needs a < b");
+                    return None;
+                }
+                (
+                    ir::Membership::ShoulderLeft { a: p[0], b: p[1] },
+                    (f64::NEG_INFINITY, p[1]),
+                )
+            }
+            _ => {
+                if p[0] >= p[1] {
+                    bad(self, "needs a < b");
+                    return None;
+                }
+                (
+                    ir::Membership::ShoulderRight { a: p[0], b: p[1] },
+                    (p[0], f64::INFINITY),
+                )
+            }
+        };
+        if support.1 <= universe[0] || support.0 >= universe[1] {
+            self.err(
+                Diagnostic::new(
+                    r(td.span),
+                    format!("term `{}` lies outside the universe", td.name.name),
+                )
+                .with_label(format!(
+                    "no membership inside [{}, {}]",
+                    show(universe[0]),
+                    show(universe[1])
+                ))
+                .with_hint(
+                    "membership parameters are on the normalised universe, not the physical range",
+                ),
+            );
+            return None;
+        }
+        Some(m)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn table(
+        &mut self,
+        t: &'a ast::RuleTable,
+        block: &str,
+        input_names: &[&str],
+        inputs: &[ir::FuzzyInput],
+        output: Option<&'a ast::Variable>,
+        ir_output: &ir::FuzzyOutput,
+        rules: &mut Vec<ir::Rule>,
+        seen: &mut HashMap<Vec<usize>, Span>,
+    ) {
+        let before = self.errors.len();
+        if let Some(o) = output {
+            if t.output.name != o.name.name {
+                self.err(
+                    Diagnostic::new(
+                        r(t.output.span),
+                        format!("`{}` is not the output of `{block}`", t.output.name),
+                    )
+                    .with_label("rules conclude on the block's output")
+                    .with_secondary(r(o.name.span), format!("the output is `{}`", o.name.name))
+                    .with_hint(format!("write `rules {}[...]`", o.name.name)),
+                );
+            }
+        }
+        if t.axes.len() != 2 {
+            self.err(
+                Diagnostic::new(
+                    head(t.span, "rules"),
+                    format!("a rule table needs two inputs, found {}", t.axes.len()),
+                )
+                .with_label("expected `[ROW_INPUT, COLUMN_INPUT]`")
+                .with_hint(
+                    "write single-input or three-input rules as `if x is A and ... then out is B`",
+                ),
+            );
+            return;
+        }
+        let mut axis = [0usize; 2];
+        for (i, a) in t.axes.iter().enumerate() {
+            match input_names.iter().position(|n| *n == a.name) {
+                Some(k) => axis[i] = k,
+                None => {
+                    self.err(
+                        Diagnostic::new(
+                            r(a.span),
+                            format!("`{}` is not an input of `{block}`", a.name),
+                        )
+                        .with_label("unknown input")
+                        .maybe_hint(did_you_mean(&a.name, input_names.iter().copied())),
+                    );
+                }
+            }
+        }
+        if self.errors.len() > before {
+            return;
+        }
+        if axis[0] == axis[1] {
+            self.err(
+                Diagnostic::new(
+                    r(t.axes[1].span),
+                    format!("the table uses input `{}` twice", t.axes[1].name),
+                )
+                .with_label("rows and columns need different inputs")
+                .with_hint("name the row input first and the column input second"),
+            );
+            return;
+        }
+        if input_names.len() != 2 {
+            self.err(
+                Diagnostic::new(
+                    r(t.axes[0].span.to(t.axes[1].span)),
+                    format!("fuzzy block `{block}` has {} inputs", input_names.len()),
+                )
+                .with_label("a table covers exactly two")
+                .with_hint("use `if ... then ...` rules for blocks with other than two inputs"),
+            );
+            return;
+        }
+        let (row_in, col_in) = (&inputs[axis[0]], &inputs[axis[1]]);
+        let term_index = |v: &ir::FuzzyInput, n: &str| v.terms.iter().position(|t| t.name == n);
+        // Header: the column input's terms, each once.
+        let mut cols: Vec<Option<usize>> = Vec::new();
+        let mut col_seen: HashMap<usize, Span> = HashMap::new();
+        for h in &t.header {
+            match term_index(col_in, &h.name) {
+                Some(k) => {
+                    if let Some(first) = col_seen.get(&k) {
+                        self.err(
+                            Diagnostic::new(
+                                r(h.span),
+                                format!("column `{}` appears twice", h.name),
+                            )
+                            .with_label("repeated column")
+                            .with_secondary(r(*first), "first here")
+                            .with_hint("each term of the column input heads one column"),
+                        );
+                    }
+                    col_seen.insert(k, h.span);
+                    cols.push(Some(k));
+                }
+                None => {
+                    self.unknown_term(h, &col_in.name, &col_in.terms);
+                    cols.push(None);
+                }
+            }
+        }
+        if col_in.terms.len() != t.header.len() && self.errors.len() == before {
+            let missing: Vec<&str> = col_in
+                .terms
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| !col_seen.contains_key(k))
+                .map(|(_, t)| t.name.as_str())
+                .collect();
+            let span = t
+                .header
+                .first()
+                .map(|h| h.span.to(t.header.last().expect("last").span))
+                .unwrap_or(t.span);
+            self.err(
+                Diagnostic::new(
+                    r(span),
+                    format!(
+                        "table has {} column{} but input `{}` has {} terms",
+                        t.header.len(),
+                        if t.header.len() == 1 { "" } else { "s" },
+                        col_in.name,
+                        col_in.terms.len()
+                    ),
+                )
+                .with_label("header row")
+                .with_hint(if missing.is_empty() {
+                    "the header lists each term of the column input once".to_string()
+                } else {
+                    format!(
+                        "add column{} {}",
+                        if missing.len() == 1 { "" } else { "s" },
+                        missing.join(", ")
+                    )
+                }),
+            );
+        }
+        let mut row_seen: HashMap<usize, Span> = HashMap::new();
+        for row in &t.rows {
+            let rk = match term_index(row_in, &row.label.name) {
+                Some(k) => {
+                    if let Some(first) = row_seen.get(&k) {
+                        self.err(
+                            Diagnostic::new(
+                                r(row.label.span),
+                                format!("row `{}` appears twice", row.label.name),
+                            )
+                            .with_label("repeated row")
+                            .with_secondary(r(*first), "first here")
+                            .with_hint("each term of the row input labels one row"),
+                        );
+                        continue;
+                    }
+                    row_seen.insert(k, row.label.span);
+                    Some(k)
+                }
+                None => {
+                    self.unknown_term(&row.label, &row_in.name, &row_in.terms);
+                    None
+                }
+            };
+            if row.cells.len() != t.header.len() {
+                let what = if row.cells.len() < t.header.len() {
+                    "a hole"
+                } else {
+                    "too many cells"
+                };
+                let span = row
+                    .cell_spans
+                    .last()
+                    .map(|s| row.label.span.to(*s))
+                    .unwrap_or(row.label.span);
+                self.err(
+                    Diagnostic::new(r(span), format!(
+                        "row `{}` has {} cell{} but the table has {} columns",
+                        row.label.name,
+                        row.cells.len(),
+                        if row.cells.len() == 1 { "" } else { "s" },
+                        t.header.len()
+                    ))
+                    .with_label(format!("{what} in the rule table"))
+                    .with_hint("fill every cell with an output term; write `_` for a deliberately empty cell"),
+                );
+                continue;
+            }
+            for (ci, cell) in row.cells.iter().enumerate() {
+                let Some(cell) = cell else { continue };
+                let Some(out) = ir_output.terms.iter().position(|t| t.name == cell.name) else {
+                    self.unknown_term(cell, &ir_output.name, &ir_output.terms);
+                    continue;
+                };
+                let (Some(rk), Some(ck)) = (rk, cols.get(ci).copied().flatten()) else {
+                    continue;
+                };
+                let mut antecedent = vec![0; 2];
+                antecedent[axis[0]] = rk;
+                antecedent[axis[1]] = ck;
+                if let Some(first) = seen.get(&antecedent) {
+                    self.err(
+                        Diagnostic::new(r(row.cell_spans[ci]), "two rules for the same inputs")
+                            .with_label(format!(
+                                "{} is {} and {} is {} again",
+                                row_in.name, row.label.name, col_in.name, col_in.terms[ck].name
+                            ))
+                            .with_secondary(r(*first), "first rule here")
+                            .with_hint("each combination of input terms concludes once"),
+                    );
+                    continue;
+                }
+                seen.insert(antecedent.clone(), row.cell_spans[ci]);
+                rules.push(ir::Rule {
+                    antecedent,
+                    consequent: out,
+                });
+            }
+        }
+        let missing: Vec<&str> = row_in
+            .terms
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| !row_seen.contains_key(k))
+            .map(|(_, t)| t.name.as_str())
+            .collect();
+        if !missing.is_empty() && self.errors.len() == before {
+            self.err(
+                Diagnostic::new(
+                    t.close.start..t.close.end,
+                    format!(
+                        "rule table is missing row{} for `{}`: {}",
+                        if missing.len() == 1 { "" } else { "s" },
+                        row_in.name,
+                        missing.join(", ")
+                    ),
+                )
+                .with_label("the table ends here")
+                .with_hint(format!(
+                    "add a row for each term of `{}`; write `_` cells for no rule",
+                    row_in.name
+                )),
+            );
+        }
+    }
+
+    fn unknown_term(&mut self, id: &ast::Ident, var: &str, terms: &[ir::Term]) {
+        let hint =
+            did_you_mean(&id.name, terms.iter().map(|t| t.name.as_str())).unwrap_or_else(|| {
+                format!(
+                    "the terms of `{var}` are {}",
+                    terms
+                        .iter()
+                        .map(|t| t.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                )
+            });
+        self.err(
+            Diagnostic::new(r(id.span), format!("unknown term `{}` of `{var}`", id.name))
+                .with_label("not a term of this variable")
+                .with_hint(hint),
+        );
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn if_rule(
+        &mut self,
+        rule: &'a ast::IfRule,
+        input_names: &[&str],
+        inputs: &[ir::FuzzyInput],
+        output: Option<&'a ast::Variable>,
+        ir_output: &ir::FuzzyOutput,
+        rules: &mut Vec<ir::Rule>,
+        seen: &mut HashMap<Vec<usize>, Span>,
+    ) {
+        let before = self.errors.len();
+        let mut antecedent: Vec<Option<usize>> = vec![None; inputs.len()];
+        for c in &rule.conditions {
+            let Some(k) = input_names.iter().position(|n| *n == c.variable.name) else {
+                self.err(
+                    Diagnostic::new(
+                        r(c.variable.span),
+                        format!("`{}` is not an input", c.variable.name),
+                    )
+                    .with_label("unknown input")
+                    .maybe_hint(did_you_mean(&c.variable.name, input_names.iter().copied())),
+                );
+                continue;
+            };
+            if antecedent[k].is_some() {
+                self.err(
+                    Diagnostic::new(
+                        r(c.span),
+                        format!("input `{}` appears twice in one rule", c.variable.name),
+                    )
+                    .with_label("second condition on the same input")
+                    .with_hint("a rule names one term per input"),
+                );
+                continue;
+            }
+            match inputs[k].terms.iter().position(|t| t.name == c.term.name) {
+                Some(t) => antecedent[k] = Some(t),
+                None => self.unknown_term(&c.term, &inputs[k].name, &inputs[k].terms),
+            }
+        }
+        let concl = &rule.conclusion;
+        if let Some(o) = output {
+            if concl.variable.name != o.name.name {
+                self.err(
+                    Diagnostic::new(
+                        r(concl.variable.span),
+                        format!("`{}` is not the output", concl.variable.name),
+                    )
+                    .with_label("rules conclude on the block's output")
+                    .with_hint(format!("write `then {} is ...`", o.name.name)),
+                );
+            }
+        }
+        let consequent = ir_output
+            .terms
+            .iter()
+            .position(|t| t.name == concl.term.name);
+        if consequent.is_none() && !ir_output.terms.is_empty() {
+            self.unknown_term(&concl.term, &ir_output.name, &ir_output.terms);
+        }
+        if self.errors.len() > before {
+            return;
+        }
+        let missing: Vec<&str> = antecedent
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| a.is_none())
+            .map(|(k, _)| input_names[k])
+            .collect();
+        if !missing.is_empty() {
+            self.err(
+                Diagnostic::new(
+                    r(rule.span),
+                    format!(
+                        "rule doesn't say which term of {} applies",
+                        missing
+                            .iter()
+                            .map(|m| format!("`{m}`"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                )
+                .with_label("incomplete rule")
+                .with_hint("a rule names one term of every input"),
+            );
+            return;
+        }
+        let antecedent: Vec<usize> = antecedent
+            .into_iter()
+            .map(|a| a.expect("checked"))
+            .collect();
+        if let Some(first) = seen.get(&antecedent) {
+            self.err(
+                Diagnostic::new(r(rule.span), "two rules for the same inputs")
+                    .with_label("this combination already has a rule")
+                    .with_secondary(r(*first), "first rule here")
+                    .with_hint("each combination of input terms concludes once"),
+            );
+            return;
+        }
+        seen.insert(antecedent.clone(), rule.span);
+        if let Some(consequent) = consequent {
+            rules.push(ir::Rule {
+                antecedent,
+                consequent,
+            });
+        }
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Controllers
+
+    fn speed(&mut self, c: &'a ast::Controller) -> Option<ir::Pid> {
+        if c.kind == ast::ControllerKind::FuzzyPid {
+            self.err(
+                Diagnostic::new(head(c.span, "fuzzy_pid"), "speed control is a plain `pid`")
+                    .with_label("no fuzzy tuning for speed")
+                    .with_hint("write `pid speed { ... }`"),
+            );
+            return None;
+        }
+        let entries = self.controller_entries(c, &[]);
+        self.pid(c, &entries, Stage::Speed, Dim::N)
+    }
+
+    fn yaw_moment(&mut self, c: &'a ast::Controller) -> Option<ir::YawMoment> {
+        let extra: &[&str] = &["correction", "delta_kp", "delta_ki", "delta_kd"];
+        let entries = self.controller_entries(c, extra);
+        let before = self.errors.len();
+        let pid = self.pid(c, &entries, Stage::YawError, Dim::NM);
+        let error_dim = Dim::PER_S;
+        let gain_dims = [
+            ("delta_kp", Dim::NM.per(error_dim)),
+            ("delta_ki", Dim::NM.per(error_dim.times(Dim::S))),
+            ("delta_kd", Dim::NM.times(Dim::S).per(error_dim)),
+        ];
+        let fuzzy_ref = |c2: &mut Checker<'a>, key: &str, expected: Dim| -> Option<usize> {
+            let e = entries.get(key)?;
+            let ast::EntryValue::Expr(x) = &e.value else {
+                return None;
+            };
+            let ExprKind::Name(id) = &x.kind else {
+                c2.err(
+                    Diagnostic::new(
+                        r(x.span),
+                        format!("`{key}` takes the name of a fuzzy block"),
+                    )
+                    .with_label("not a name")
+                    .with_hint(format!(
+                        "write `{key} NAME` with a `fuzzy NAME {{ ... }}` block"
+                    )),
+                );
+                return None;
+            };
+            let Some(info) = c2.fuzzy.get(id.name.as_str()) else {
+                let names: Vec<&str> = c2.fuzzy.keys().copied().collect();
+                c2.err(
+                    Diagnostic::new(r(id.span), format!("unknown fuzzy block `{}`", id.name))
+                        .with_label("no fuzzy block of this name")
+                        .with_hint(
+                            did_you_mean(&id.name, names)
+                                .unwrap_or_else(|| format!("define `fuzzy {} {{ ... }}`", id.name)),
+                        ),
+                );
+                return None;
+            };
+            let (index, out_dim) = (info.index, info.output_dim);
+            if !out_dim.fits(expected) {
+                c2.err(
+                    Diagnostic::new(
+                        r(id.span),
+                        format!("wrong dimension for the output of `{}`", id.name),
+                    )
+                    .with_label(format!(
+                        "its output range is in {out_dim}, `{key}` needs {expected}"
+                    ))
+                    .with_hint(
+                        "give the fuzzy block's output range in the unit of the gain it tunes",
+                    ),
+                );
+            }
+            Some(index)
+        };
+        let correction = fuzzy_ref(self, "correction", Dim::NONE);
+        let delta_kp = fuzzy_ref(self, "delta_kp", gain_dims[0].1);
+        let delta_ki = fuzzy_ref(self, "delta_ki", gain_dims[1].1);
+        let delta_kd = fuzzy_ref(self, "delta_kd", gain_dims[2].1);
+        if c.kind == ast::ControllerKind::Pid {
+            for key in ["delta_kp", "delta_ki", "delta_kd"] {
+                if let Some(e) = entries.get(key) {
+                    self.err(
+                        Diagnostic::new(r(e.key.span), format!("`{key}` needs `fuzzy_pid`"))
+                            .with_label("gain tuning in a plain pid")
+                            .with_hint("write `fuzzy_pid yaw_moment { ... }`"),
+                    );
+                }
+            }
+        }
+        if self.errors.len() > before {
+            return None;
+        }
+        Some(ir::YawMoment {
+            correction,
+            pid: pid?,
+            delta_kp,
+            delta_ki,
+            delta_kd,
+        })
+    }
+
+    /// Entries by key, reporting unknown and duplicate keys.
+    fn controller_entries(
+        &mut self,
+        c: &'a ast::Controller,
+        extra: &[&'static str],
+    ) -> HashMap<&'static str, &'a ast::Entry> {
+        let mut keys: Vec<&'static str> = vec![
+            "error",
+            "kp",
+            "ki",
+            "kd",
+            "integrator_limit",
+            "derivative_filter",
+            "output_limit",
+        ];
+        keys.extend_from_slice(extra);
+        let mut out: HashMap<&'static str, &'a ast::Entry> = HashMap::new();
+        for e in &c.body.entries {
+            let Some(k) = keys.iter().copied().find(|k| *k == e.key.name) else {
+                self.err(
+                    Diagnostic::new(
+                        r(e.key.span),
+                        format!("unknown {} setting `{}`", c.kind.keyword(), e.key.name),
+                    )
+                    .with_label("not a setting here")
+                    .with_hint(
+                        did_you_mean(&e.key.name, keys.iter().copied())
+                            .unwrap_or_else(|| format!("settings are {}", keys.join(", "))),
+                    ),
+                );
+                continue;
+            };
+            if let Some(first) = out.get(k) {
+                self.err(
+                    Diagnostic::new(r(e.key.span), format!("duplicate setting `{k}`"))
+                        .with_label("given again here")
+                        .with_secondary(r(first.key.span), "first given here")
+                        .with_hint("give each setting once"),
+                );
+                continue;
+            }
+            if let ast::EntryValue::Block(b) = &e.value {
+                self.err(
+                    Diagnostic::new(r(b.span), format!("`{k}` takes a value, not a block"))
+                        .with_label("unexpected block")
+                        .with_hint(format!("write `{k} VALUE`")),
+                );
+                continue;
+            }
+            out.insert(k, e);
+        }
+        out
+    }
+
+    fn pid(
+        &mut self,
+        c: &'a ast::Controller,
+        entries: &HashMap<&'static str, &'a ast::Entry>,
+        stage: Stage,
+        out_dim: Dim,
+    ) -> Option<ir::Pid> {
+        let before = self.errors.len();
+        let expr_of = |k: &str| match entries.get(k).map(|e| &e.value) {
+            Some(ast::EntryValue::Expr(x)) => Some(x),
+            _ => None,
+        };
+        let keyword_span = head(c.span, c.kind.keyword());
+        let (error, error_dim) = match expr_of("error") {
+            Some(x) => {
+                let (e, d) = self.expr(x, stage);
+                if stage == Stage::YawError {
+                    self.expect_dim(x.span, d, Dim::PER_S, "the yaw-rate error");
+                }
+                (e, d)
+            }
+            None => {
+                let example = if stage == Stage::Speed {
+                    "vx_des - vx"
+                } else {
+                    "yaw_rate_des - yaw_rate_nominal"
+                };
+                self.err(
+                    Diagnostic::new(keyword_span.clone(), "missing setting `error`")
+                        .with_label("the controller needs an error to drive to zero")
+                        .with_hint(format!("add `error {example}`")),
+                );
+                (Expr::Const(0.0), Dim::Any)
+            }
+        };
+        let get = |c2: &mut Checker<'a>, k: &str, dim: Dim, default: Option<f64>| -> Option<f64> {
+            match expr_of(k) {
+                Some(x) => c2.constant(x, dim, &format!("`{k}`")).map(|(v, _)| v),
+                None => {
+                    if default.is_none() {
+                        c2.err(
+                            Diagnostic::new(keyword_span.clone(), format!("missing setting `{k}`"))
+                                .with_label(format!("`{k}` is required"))
+                                .with_hint(format!("add `{k} VALUE`")),
+                        );
+                    }
+                    default
+                }
+            }
+        };
+        let kp = get(self, "kp", out_dim.per(error_dim), None);
+        let ki = get(self, "ki", out_dim.per(error_dim.times(Dim::S)), Some(0.0));
+        let kd = get(self, "kd", out_dim.times(Dim::S).per(error_dim), Some(0.0));
+        let integrator_limit = get(
+            self,
+            "integrator_limit",
+            error_dim.times(Dim::S),
+            Some(f64::INFINITY),
+        );
+        let derivative_filter = get(self, "derivative_filter", Dim::S, Some(0.0));
+        let output_limit = get(self, "output_limit", out_dim, Some(f64::INFINITY));
+        let positive = |c2: &mut Checker<'a>, k: &str, v: Option<f64>, allow_zero: bool| {
+            if let (Some(v), Some(x)) = (v, expr_of(k)) {
+                if v < 0.0 || (v == 0.0 && !allow_zero) {
+                    c2.err(
+                        Diagnostic::new(
+                            r(x.span),
+                            format!(
+                                "`{k}` must be {}",
+                                if allow_zero {
+                                    "zero or positive"
+                                } else {
+                                    "positive"
+                                }
+                            ),
+                        )
+                        .with_label(format!("this is {}", show(v)))
+                        .with_hint(format!("leave `{k}` out for no limit")),
+                    );
+                }
+            }
+        };
+        positive(self, "integrator_limit", integrator_limit, false);
+        positive(self, "derivative_filter", derivative_filter, true);
+        positive(self, "output_limit", output_limit, false);
+        if self.errors.len() > before {
+            return None;
+        }
+        Some(ir::Pid {
+            error,
+            kp: kp?,
+            ki: ki?,
+            kd: kd?,
+            integrator_limit: integrator_limit?,
+            derivative_filter: derivative_filter?,
+            output_limit: output_limit?,
+        })
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Allocation
+
+    fn allocation(&mut self, a: &'a ast::Allocate) -> Option<ir::Allocation> {
+        let ast::AllocateKind::Optimal { items, .. } = &a.kind else {
+            return Some(ir::Allocation::Equal);
+        };
+        let before = self.errors.len();
+        let mut seen: HashMap<&'static str, Span> = HashMap::new();
+        let mut weights = ir::WorkloadWeights::Equal;
+        let mut friction_in_cost = false;
+        let mut demand_weight: Option<[Expr; 2]> = None;
+        let mut xi: Option<Expr> = None;
+        let mut bounds = ir::Bounds {
+            motor: true,
+            friction: true,
+        };
+        let mut solver: Option<ir::Solver> = None;
+        for item in items {
+            let key = match &item.kind {
+                ast::AllocItemKind::WeightsEqual | ast::AllocItemKind::WeightsWorkload { .. } => {
+                    "weights"
+                }
+                ast::AllocItemKind::FrictionInCost(_) => "friction_in_cost",
+                ast::AllocItemKind::DemandWeight(_) => "demand_weight",
+                ast::AllocItemKind::Xi(_) => "xi",
+                ast::AllocItemKind::Bounds(_) => "bounds",
+                ast::AllocItemKind::ActiveSet { .. } | ast::AllocItemKind::Clarabel { .. } => {
+                    "solver"
+                }
+            };
+            if !self.once(&mut seen, key, item.span) {
+                continue;
+            }
+            match &item.kind {
+                ast::AllocItemKind::WeightsEqual => weights = ir::WorkloadWeights::Equal,
+                ast::AllocItemKind::WeightsWorkload { floor } => {
+                    let mut f = 1e-3;
+                    if let Some(x) = floor {
+                        if let Some((v, _)) = self.constant(x, Dim::NONE, "the workload floor") {
+                            if v <= 0.0 {
+                                self.err(
+                                    Diagnostic::new(r(x.span), "the workload floor must be positive")
+                                        .with_label(format!("this is {}", show(v)))
+                                        .with_hint("the floor keeps ψ = Ω/ΣΩ from being 0/0 when no wheel works; 1e-3 is typical"),
+                                );
+                            }
+                            f = v;
+                        }
+                    }
+                    weights = ir::WorkloadWeights::Workload { floor: f };
+                }
+                ast::AllocItemKind::FrictionInCost(on) => friction_in_cost = *on,
+                ast::AllocItemKind::DemandWeight(v) => demand_weight = self.demand_weight(v),
+                ast::AllocItemKind::Xi(x) => {
+                    let (e, _) = self.expr(x, Stage::Allocation);
+                    if let Some(v) = const_eval(&e) {
+                        if v <= 0.0 || !v.is_finite() {
+                            self.err(
+                                Diagnostic::new(r(x.span), "`xi` must be positive")
+                                    .with_label(format!("this is {}", show(v)))
+                                    .with_hint(
+                                        "ξ weighs the demand residual against the tyre workload",
+                                    ),
+                            );
+                        }
+                    }
+                    xi = Some(e);
+                }
+                ast::AllocItemKind::Bounds(list) => {
+                    bounds = ir::Bounds {
+                        motor: false,
+                        friction: false,
+                    };
+                    for (k, span) in list {
+                        let slot = match k {
+                            ast::BoundKind::Motor => &mut bounds.motor,
+                            ast::BoundKind::Friction => &mut bounds.friction,
+                        };
+                        if *slot {
+                            self.err(
+                                Diagnostic::new(r(*span), "bound listed twice")
+                                    .with_label("already listed")
+                                    .with_hint("list each bound once"),
+                            );
+                        }
+                        *slot = true;
+                    }
+                }
+                ast::AllocItemKind::ActiveSet { max_iterations } => {
+                    let mut n = 20;
+                    if let Some(x) = max_iterations {
+                        if let Some((v, _)) = self.constant(x, Dim::NONE, "`max_iterations`") {
+                            if v.fract() != 0.0 || !(1.0..=1000.0).contains(&v) {
+                                self.err(
+                                    Diagnostic::new(r(x.span), "`max_iterations` must be a whole number from 1 to 1000")
+                                        .with_label(format!("this is {}", show(v)))
+                                        .with_hint("an active-set method on 4 wheels needs a handful; 20 is plenty"),
+                                );
+                            } else {
+                                n = v as u32;
+                            }
+                        }
+                    }
+                    solver = Some(ir::Solver::ActiveSet { max_iterations: n });
+                }
+                ast::AllocItemKind::Clarabel { power_limit } => {
+                    let mut p = None;
+                    if let Some(x) = power_limit {
+                        if let Some((v, _)) = self.constant(x, Dim::W, "the power limit") {
+                            if v <= 0.0 {
+                                self.err(
+                                    Diagnostic::new(r(x.span), "the power limit must be positive")
+                                        .with_label(format!("this is {}", show(v)))
+                                        .with_hint("leave `power_limit` out for no limit"),
+                                );
+                            }
+                            p = Some(v);
+                        }
+                    }
+                    solver = Some(ir::Solver::Clarabel { power_limit: p });
+                }
+            }
+        }
+        let kw = head(a.span, "allocate");
+        let missing = |c2: &mut Checker, what: &str, example: &str| {
+            c2.err(
+                Diagnostic::new(
+                    kw.clone(),
+                    format!("missing `{what}` in the optimal allocation"),
+                )
+                .with_label(format!("`{what}` is required"))
+                .with_hint(format!("add `{what} {example}`")),
+            );
+        };
+        if demand_weight.is_none() && !seen.contains_key("demand_weight") {
+            missing(self, "demand_weight", "[1, 1]");
+        }
+        if xi.is_none() {
+            missing(self, "xi", "0.01");
+        }
+        if solver.is_none() {
+            missing(self, "solver", "active_set max_iterations 20");
+        }
+        if self.errors.len() > before {
+            return None;
+        }
+        Some(ir::Allocation::Optimal(ir::OptimalAllocation {
+            weights,
+            friction_in_cost,
+            demand_weight: demand_weight?,
+            xi: xi?,
+            bounds,
+            solver: solver?,
+        }))
+    }
+
+    /// `[w_fx, w_mz]`, or a call of a two-component schedule.
+    fn demand_weight(&mut self, v: &'a ast::Value) -> Option<[Expr; 2]> {
+        match v {
+            ast::Value::Vector(xs, span) => {
+                if xs.len() != 2 {
+                    self.err(
+                        Diagnostic::new(
+                            r(*span),
+                            format!("`demand_weight` needs 2 components, found {}", xs.len()),
+                        )
+                        .with_label("W_v is the diagonal for [fx_des, mz_des]")
+                        .with_hint("write `[traction weight, yaw-moment weight]`"),
+                    );
+                    return None;
+                }
+                let a = self.expr(&xs[0], Stage::Allocation).0;
+                let b = self.expr(&xs[1], Stage::Allocation).0;
+                Some([a, b])
+            }
+            ast::Value::Scalar(x) => {
+                let mut inner = x;
+                while let ExprKind::Paren(p) = &inner.kind {
+                    inner = p;
+                }
+                if let ExprKind::Call { func, args } = &inner.kind {
+                    if let Some(info) = self.schedules.get(func.name.as_str()) {
+                        if info.width == 2 {
+                            let a = self.schedule_call(
+                                func,
+                                args,
+                                inner.span,
+                                Stage::Allocation,
+                                Some((0, inner.span)),
+                            )?;
+                            let b = self.schedule_call(
+                                func,
+                                args,
+                                inner.span,
+                                Stage::Allocation,
+                                Some((1, inner.span)),
+                            )?;
+                            return Some([a.0, b.0]);
+                        }
+                    }
+                }
+                self.expr(x, Stage::Allocation);
+                self.err(
+                    Diagnostic::new(r(x.span), "`demand_weight` needs 2 components")
+                        .with_label("a single value")
+                        .with_hint(
+                            "write `[w_fx, w_mz]` or call a schedule with two-component values",
+                        ),
+                );
+                None
+            }
+        }
+    }
+}
+
+/// A short rendering of an argument for hints.
+fn source_hint(e: &ast::Expr) -> String {
+    match &e.kind {
+        ExprKind::Name(n) => n.name.clone(),
+        ExprKind::Number { text, .. } => text.clone(),
+        _ => "...".into(),
+    }
+}
+
+fn si_unit(d: Dim) -> String {
+    match d {
+        Dim::Known([0, 0, 0]) => String::new(),
+        Dim::Known(_) => {
+            let s = d.to_string();
+            s.split(' ').next().unwrap_or("").to_string()
+        }
+        Dim::Any => String::new(),
+    }
+}
+
+/// Numbers in messages: short, no trailing zeros.
+fn show(v: f64) -> String {
+    if v == v.trunc() && v.abs() < 1e15 {
+        format!("{}", v as i64)
+    } else {
+        let s = format!("{v:.6}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    }
+}
+
+/// Evaluate an expression without signals; `None` if it reads any.
+pub fn const_eval(e: &Expr) -> Option<f64> {
+    Some(match e {
+        Expr::Const(v) => *v,
+        Expr::Signal(_) | Expr::Wheel(..) | Expr::Sum(_) | Expr::Schedule { .. } => return None,
+        Expr::Neg(x) => -const_eval(x)?,
+        Expr::Binary(op, a, b) => {
+            let (a, b) = (const_eval(a)?, const_eval(b)?);
+            match op {
+                ir::BinOp::Add => a + b,
+                ir::BinOp::Sub => a - b,
+                ir::BinOp::Mul => a * b,
+                ir::BinOp::Div => a / b,
+                ir::BinOp::Pow => a.powf(b),
+            }
+        }
+        Expr::Call(f, args) => {
+            let v: Option<Vec<f64>> = args.iter().map(const_eval).collect();
+            let v = v?;
+            match f {
+                Func::Min => v[0].min(v[1]),
+                Func::Max => v[0].max(v[1]),
+                Func::Abs => v[0].abs(),
+                Func::Sgn => {
+                    if v[0] > 0.0 {
+                        1.0
+                    } else if v[0] < 0.0 {
+                        -1.0
+                    } else {
+                        0.0
+                    }
+                }
+                Func::Sqrt => v[0].sqrt(),
+                Func::Atan => v[0].atan(),
+                Func::Atan2 => v[0].atan2(v[1]),
+                Func::Sin => v[0].sin(),
+                Func::Cos => v[0].cos(),
+                Func::Tan => v[0].tan(),
+                Func::Exp => v[0].exp(),
+                Func::Clamp => v[0].max(v[1]).min(v[2]),
+            }
+        }
+    })
+}

@@ -1,0 +1,345 @@
+//! Diagnostics: located messages with labels and a hint, and their rustc-style plain rendering.
+//!
+//! The front end never stops at the first problem it can recover from: parsing stops at the
+//! first syntax error, but checking reports every inconsistency it finds. Rendering is plain
+//! text (no colour) so it can be snapshot-tested; [`Diagnostics`] also implements
+//! [`miette::Diagnostic`] for embedders that prefer miette's reporters.
+
+use std::fmt;
+use std::ops::Range;
+
+/// A secondary location with a short message.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Label {
+    pub span: Range<usize>,
+    pub message: String,
+}
+
+/// One problem in a source text.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Diagnostic {
+    /// Byte range of the primary location.
+    pub span: Range<usize>,
+    /// What is wrong, lowercase, no trailing period.
+    pub message: String,
+    /// Short text under the caret of the primary span.
+    pub primary_label: Option<String>,
+    /// Further locations that explain the problem.
+    pub labels: Vec<Label>,
+    /// How to fix it.
+    pub hint: Option<String>,
+}
+
+impl Diagnostic {
+    pub fn new(span: Range<usize>, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            span,
+            message: message.into(),
+            primary_label: None,
+            labels: Vec::new(),
+            hint: None,
+        }
+    }
+
+    /// Text under the primary caret.
+    pub fn with_label(mut self, text: impl Into<String>) -> Diagnostic {
+        self.primary_label = Some(text.into());
+        self
+    }
+
+    /// A secondary location.
+    pub fn with_secondary(mut self, span: Range<usize>, text: impl Into<String>) -> Diagnostic {
+        self.labels.push(Label {
+            span,
+            message: text.into(),
+        });
+        self
+    }
+
+    pub fn with_hint(mut self, hint: impl Into<String>) -> Diagnostic {
+        self.hint = Some(hint.into());
+        self
+    }
+
+    pub fn maybe_hint(mut self, hint: Option<String>) -> Diagnostic {
+        if hint.is_some() {
+            self.hint = hint;
+        }
+        self
+    }
+}
+
+/// Every diagnostic found in one source text, in source order.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Diagnostics {
+    list: Vec<Diagnostic>,
+}
+
+impl Diagnostics {
+    pub fn new(mut list: Vec<Diagnostic>) -> Diagnostics {
+        list.sort_by(|a, b| {
+            (a.span.start, a.span.end, &a.message).cmp(&(b.span.start, b.span.end, &b.message))
+        });
+        list.dedup_by(|a, b| a.span == b.span && a.message == b.message);
+        Diagnostics { list }
+    }
+
+    pub fn single(d: Diagnostic) -> Diagnostics {
+        Diagnostics { list: vec![d] }
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = &Diagnostic> {
+        self.list.iter()
+    }
+
+    pub fn as_slice(&self) -> &[Diagnostic] {
+        &self.list
+    }
+
+    pub fn len(&self) -> usize {
+        self.list.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.list.is_empty()
+    }
+
+    /// Rustc-style text for every diagnostic: `error: message`, `--> file:line:col`, the source
+    /// line with a caret under the span, labels, and the hint. Plain, no colour.
+    pub fn render(&self, file_name: &str, source: &str) -> String {
+        let index = LineIndex::new(source);
+        let mut out = String::new();
+        for d in &self.list {
+            render_one(&mut out, d, file_name, source, &index);
+        }
+        let n = self.list.len();
+        out.push_str(&format!(
+            "error: {} diagnostic{} in {}\n",
+            n,
+            if n == 1 { "" } else { "s" },
+            file_name
+        ));
+        out
+    }
+}
+
+impl fmt::Display for Diagnostics {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.list.as_slice() {
+            [] => write!(f, "no diagnostics"),
+            [one] => write!(f, "{}", one.message),
+            [first, rest @ ..] => write!(f, "{} (and {} more)", first.message, rest.len()),
+        }
+    }
+}
+
+impl std::error::Error for Diagnostics {}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Diagnostic {}
+
+impl miette::Diagnostic for Diagnostic {
+    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        self.hint
+            .as_ref()
+            .map(|h| Box::new(h.clone()) as Box<dyn fmt::Display>)
+    }
+
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+        let primary = miette::LabeledSpan::new_primary_with_span(
+            self.primary_label.clone(),
+            self.span.clone(),
+        );
+        let rest = self
+            .labels
+            .iter()
+            .map(|l| miette::LabeledSpan::new_with_span(Some(l.message.clone()), l.span.clone()));
+        Some(Box::new(std::iter::once(primary).chain(rest)))
+    }
+}
+
+impl miette::Diagnostic for Diagnostics {
+    fn related<'a>(&'a self) -> Option<Box<dyn Iterator<Item = &'a dyn miette::Diagnostic> + 'a>> {
+        Some(Box::new(
+            self.list.iter().map(|d| d as &dyn miette::Diagnostic),
+        ))
+    }
+}
+
+/// Byte offset → (line, column) lookups.
+struct LineIndex {
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    fn new(source: &str) -> LineIndex {
+        let mut starts = vec![0];
+        for (i, b) in source.bytes().enumerate() {
+            if b == b'\n' {
+                starts.push(i + 1);
+            }
+        }
+        LineIndex { starts }
+    }
+
+    /// 0-based line of a byte offset.
+    fn line(&self, offset: usize) -> usize {
+        match self.starts.binary_search(&offset) {
+            Ok(i) => i,
+            Err(i) => i - 1,
+        }
+    }
+}
+
+fn clamp_to_char(source: &str, mut offset: usize) -> usize {
+    offset = offset.min(source.len());
+    while !source.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    offset
+}
+
+/// The text of a line without its newline, tabs shown as 4 spaces.
+fn line_text<'a>(source: &'a str, index: &LineIndex, line: usize) -> &'a str {
+    let start = index.starts[line];
+    let end = index
+        .starts
+        .get(line + 1)
+        .map(|&s| s - 1)
+        .unwrap_or(source.len());
+    source[start..end].trim_end_matches('\r')
+}
+
+/// Display width of `text` (tabs are 4 columns, every other char 1).
+fn width(text: &str) -> usize {
+    text.chars().map(|c| if c == '\t' { 4 } else { 1 }).sum()
+}
+
+fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index: &LineIndex) {
+    let start = clamp_to_char(source, d.span.start);
+    let end = clamp_to_char(source, d.span.end.max(start));
+    let line = index.line(start);
+    let text = line_text(source, index, line);
+    let line_start = index.starts[line];
+    let col = source[line_start..start].chars().count() + 1;
+    let gutter = (line + 1).to_string().len().max(
+        d.labels
+            .iter()
+            .map(|l| {
+                (index.line(clamp_to_char(source, l.span.start)) + 1)
+                    .to_string()
+                    .len()
+            })
+            .max()
+            .unwrap_or(0),
+    );
+    let pad = " ".repeat(gutter);
+    out.push_str(&format!("error: {}\n", d.message));
+    out.push_str(&format!("{pad}--> {file}:{}:{col}\n", line + 1));
+    out.push_str(&format!("{pad} |\n"));
+    let mut snippets: Vec<(usize, usize, usize, char, Option<&str>)> =
+        vec![(line, start, end, '^', d.primary_label.as_deref())];
+    for l in &d.labels {
+        let s = clamp_to_char(source, l.span.start);
+        let e = clamp_to_char(source, l.span.end.max(s));
+        snippets.push((index.line(s), s, e, '-', Some(l.message.as_str())));
+    }
+    for (i, &(ln, s, e, mark, label)) in snippets.iter().enumerate() {
+        if i > 0 && ln == snippets[i - 1].0 {
+            // Same line as the previous snippet: only the marker line.
+        } else {
+            if i > 0 {
+                out.push_str(&format!("{pad} |\n"));
+            }
+            let t = line_text(source, index, ln);
+            out.push_str(&format!(
+                "{:>gutter$} | {}\n",
+                ln + 1,
+                t.replace('\t', "    ")
+            ));
+        }
+        let ls = index.starts[ln];
+        let t = line_text(source, index, ln);
+        let before = width(&source[ls..s.max(ls)]);
+        let line_end = ls + t.len();
+        let until = e.min(line_end).max(s);
+        let n = width(&source[s..until]).max(1);
+        let mut marker = format!(
+            "{pad} | {}{}",
+            " ".repeat(before),
+            mark.to_string().repeat(n)
+        );
+        if let Some(label) = label {
+            marker.push(' ');
+            marker.push_str(label);
+        }
+        out.push_str(marker.trim_end());
+        out.push('\n');
+    }
+    let _ = text;
+    if let Some(hint) = &d.hint {
+        out.push_str(&format!("{pad} |\n"));
+        out.push_str(&format!("{pad} = help: {hint}\n"));
+    }
+    out.push('\n');
+}
+
+/// The closest candidate to `name` by edit distance, if it is close enough to be a typo.
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<String> {
+    let mut best: Option<(usize, &str)> = None;
+    for c in candidates {
+        let d = edit_distance(&name.to_lowercase(), &c.to_lowercase());
+        let limit = (name.chars().count().max(c.chars().count()) / 3).max(1);
+        if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, c));
+        }
+    }
+    best.map(|(_, c)| format!("did you mean `{c}`?"))
+}
+
+/// Levenshtein distance with adjacent transpositions counted as one edit.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut prev2 = vec![0usize; b.len() + 1];
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0usize; b.len() + 1];
+    for i in 1..=a.len() {
+        cur[0] = i;
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            cur[j] = (prev[j] + 1).min(cur[j - 1] + 1).min(prev[j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                cur[j] = cur[j].min(prev2[j - 2] + 1);
+            }
+        }
+        std::mem::swap(&mut prev2, &mut prev);
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edit_distance_counts_typos() {
+        assert_eq!(edit_distance("yaw_rate", "yaw_rate"), 0);
+        assert_eq!(edit_distance("yaw_rat", "yaw_rate"), 1);
+        assert_eq!(edit_distance("yaw_rtae", "yaw_rate"), 1);
+        assert_eq!(
+            did_you_mean("yawrate", ["vx", "yaw_rate"]).as_deref(),
+            Some("did you mean `yaw_rate`?")
+        );
+        assert_eq!(did_you_mean("banana", ["vx", "yaw_rate"]), None);
+    }
+}

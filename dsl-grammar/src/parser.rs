@@ -1,0 +1,1070 @@
+//! Text → [`ast::File`]: a bracket-depth pre-scan, the pest grammar, and the tree builder.
+//!
+//! pest types never leave this module. Two guards keep hostile input from overflowing the
+//! stack: the pre-scan rejects bracket nesting deeper than [`MAX_NESTING`] before pest runs (the
+//! grammar recurses only through brackets), and the builder rejects expressions whose tree would
+//! be deeper than [`MAX_EXPR_DEPTH`] (long operator chains are repetitions in the grammar but
+//! nested nodes in the tree, which every later pass walks recursively).
+
+use pest::iterators::Pair;
+use pest::Parser as _;
+
+use crate::ast::*;
+use crate::diagnostics::{Diagnostic, Diagnostics};
+
+#[derive(pest_derive::Parser)]
+#[grammar = "yawc.pest"]
+struct YawParser;
+
+/// Deepest nesting of `(`, `[` and `{` accepted.
+pub const MAX_NESTING: usize = 32;
+/// Deepest expression tree accepted (operators in one chain count one level each).
+pub const MAX_EXPR_DEPTH: usize = 200;
+
+/// Parse a whole file; the first syntax error stops parsing.
+pub fn parse(source: &str) -> Result<File, Diagnostics> {
+    prescan(source).map_err(Diagnostics::single)?;
+    let mut pairs = YawParser::parse(Rule::file, source).map_err(|e| syntax_error(source, e))?;
+    let file = pairs.next().expect("the file rule always yields one pair");
+    let mut b = Builder { errors: Vec::new() };
+    let ast = b.file(file);
+    if b.errors.is_empty() {
+        Ok(ast)
+    } else {
+        Err(Diagnostics::new(b.errors))
+    }
+}
+
+/// Reject bracket nesting deeper than [`MAX_NESTING`], skipping strings and comments.
+fn prescan(source: &str) -> Result<(), Diagnostic> {
+    let bytes = source.as_bytes();
+    let mut depth = 0usize;
+    let mut i = 0;
+    let mut opened: Vec<usize> = Vec::new();
+    while i < bytes.len() {
+        match bytes[i] {
+            b'#' => {
+                while i < bytes.len() && bytes[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            b'"' => {
+                i += 1;
+                while i < bytes.len() && bytes[i] != b'"' && bytes[i] != b'\n' {
+                    if bytes[i] == b'\\' {
+                        i += 1;
+                    }
+                    i += 1;
+                }
+            }
+            b'(' | b'[' | b'{' => {
+                depth += 1;
+                if opened.len() < MAX_NESTING + 1 {
+                    opened.push(i);
+                }
+                if depth > MAX_NESTING {
+                    return Err(Diagnostic::new(i..i + 1, "brackets nested too deeply")
+                        .with_label(format!("more than {MAX_NESTING} levels deep here"))
+                        .with_secondary(opened[0]..opened[0] + 1, "outermost bracket")
+                        .with_hint(format!(
+                            "nest `(`, `[` and `{{` at most {MAX_NESTING} deep; name parts of the expression with `let`"
+                        )));
+                }
+            }
+            b')' | b']' | b'}' => {
+                depth = depth.saturating_sub(1);
+                opened.truncate(depth.min(MAX_NESTING + 1));
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    Ok(())
+}
+
+fn syntax_error(source: &str, e: pest::error::Error<Rule>) -> Diagnostics {
+    use pest::error::{ErrorVariant, InputLocation};
+    let pos = match e.location {
+        InputLocation::Pos(p) => p,
+        InputLocation::Span((s, _)) => s,
+    };
+    let pos = pos.min(source.len());
+    let found = token_at(source, pos);
+    let end = pos + found.len().max(if pos < source.len() { 1 } else { 0 });
+    let end = end.min(source.len());
+    let mut end = end;
+    while !source.is_char_boundary(end) {
+        end += 1;
+    }
+    let expected = match &e.variant {
+        ErrorVariant::ParsingError { positives, .. } => {
+            let mut names: Vec<&'static str> =
+                positives.iter().filter_map(|r| describe(*r)).collect();
+            names.sort_unstable();
+            names.dedup();
+            names
+        }
+        ErrorVariant::CustomError { .. } => Vec::new(),
+    };
+    let found_text = if found.is_empty() {
+        "end of file".to_string()
+    } else {
+        format!("`{found}`")
+    };
+    let message = if expected.is_empty() {
+        format!("syntax error: unexpected {found_text}")
+    } else {
+        format!(
+            "syntax error: expected {}, found {found_text}",
+            join_or(&expected)
+        )
+    };
+    let hint = syntax_hint(source, pos, &found, &expected);
+    Diagnostics::single(
+        Diagnostic::new(pos..end, message)
+            .with_label("not expected here")
+            .maybe_hint(hint),
+    )
+}
+
+fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Option<String> {
+    const RESERVED: &[&str] = &[
+        "strategy",
+        "vehicle",
+        "reference",
+        "estimate",
+        "schedule",
+        "fuzzy_pid",
+        "fuzzy",
+        "pid",
+        "allocate",
+        "let",
+        "input",
+        "output",
+        "terms",
+        "and",
+        "implication",
+        "aggregation",
+        "defuzzifier",
+        "rules",
+        "if",
+        "then",
+        "is",
+        "over",
+        "universe",
+    ];
+    if pos == 0 && !source.trim_start().starts_with("strategy") {
+        return Some("a strategy file starts with `strategy NAME \"description\"`".into());
+    }
+    if RESERVED.contains(&found) && expected.contains(&"a name") {
+        return Some(format!(
+            "`{found}` is a keyword and can't be used as a name"
+        ));
+    }
+    if found
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic())
+        && expected.contains(&"a unit")
+    {
+        return Some(
+            "units are kg, m, km, cm, mm, s, ms, h, rad, mrad, deg, rpm, Hz, N, kN, W, kW, J, kJ, combined without spaces like `N*m` or `kN/rad`".into(),
+        );
+    }
+    if expected.contains(&"`,`") && found != "," {
+        return Some("separate schedule entries with `,`".into());
+    }
+    None
+}
+
+fn join_or(items: &[&str]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => (*one).to_string(),
+        [init @ .., last] => format!("{} or {}", init.join(", "), last),
+    }
+}
+
+/// The token at `pos`, for "found ..." in syntax errors.
+fn token_at(source: &str, pos: usize) -> String {
+    let rest = &source[pos..];
+    let mut chars = rest.chars();
+    match chars.next() {
+        None => String::new(),
+        Some(c) if c.is_alphanumeric() || c == '_' || c == '.' => rest
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '.')
+            .take(40)
+            .collect(),
+        Some(c) => c.to_string(),
+    }
+}
+
+/// Human names of the grammar rules pest says it expected; `None` for internal ones.
+fn describe(rule: Rule) -> Option<&'static str> {
+    Some(match rule {
+        Rule::EOI => "end of file",
+        Rule::ident => "a name",
+        Rule::string => "a quoted string",
+        Rule::number | Rule::quantity => "a number",
+        Rule::integer => "an integer",
+        Rule::unit | Rule::unit_factor | Rule::unit_name => "a unit",
+        Rule::expr
+        | Rule::term
+        | Rule::unary
+        | Rule::power
+        | Rule::postfix
+        | Rule::call
+        | Rule::wheel_ref
+        | Rule::paren
+        | Rule::exponent => "an expression",
+        Rule::neg => "`-`",
+        Rule::add_op => "`+` or `-`",
+        Rule::mul_op => "`*` or `/`",
+        Rule::pow_op => "`^`",
+        Rule::index => "`[`",
+        Rule::value | Rule::vector => "a value",
+        Rule::range => "a range `[lo, hi]`",
+        Rule::block => "`{`",
+        Rule::entry => "an entry `name value`",
+        Rule::vehicle => "`vehicle`",
+        Rule::reference => "`reference`",
+        Rule::limit | Rule::kw_limit => "`limit`",
+        Rule::estimate => "`estimate`",
+        Rule::let_def => "`let`",
+        Rule::schedule => "`schedule`",
+        Rule::schedule_entries | Rule::schedule_entry => "a schedule entry `x => value`",
+        Rule::fuzzy => "`fuzzy`",
+        Rule::input_decl | Rule::kw_input => "`input`",
+        Rule::output_decl | Rule::kw_output => "`output`",
+        Rule::universe | Rule::kw_universe => "`universe`",
+        Rule::terms_decl | Rule::kw_terms => "`terms`",
+        Rule::uniform | Rule::kw_uniform => "`uniform`",
+        Rule::term_block => "`{`",
+        Rule::term_def => "a term `NAME shape(...)`",
+        Rule::and_decl | Rule::kw_and => "`and`",
+        Rule::implication_decl | Rule::kw_implication => "`implication`",
+        Rule::aggregation_decl | Rule::kw_aggregation => "`aggregation`",
+        Rule::defuzzifier_decl | Rule::kw_defuzzifier => "`defuzzifier`",
+        Rule::kw_resolution => "`resolution`",
+        Rule::rules_table | Rule::kw_rules => "`rules`",
+        Rule::table_header => "a header row of terms",
+        Rule::table_row => "a table row `TERM: cells`",
+        Rule::blank => "`_`",
+        Rule::if_rule | Rule::kw_if => "`if`",
+        Rule::kw_then => "`then`",
+        Rule::clause => "`NAME is TERM`",
+        Rule::kw_is => "`is`",
+        Rule::controller => "`pid` or `fuzzy_pid`",
+        Rule::kw_pid => "`pid`",
+        Rule::kw_fuzzy_pid => "`fuzzy_pid`",
+        Rule::allocate | Rule::kw_allocate => "`allocate`",
+        Rule::kw_equal => "`equal`",
+        Rule::kw_optimal => "`optimal`",
+        Rule::weights_decl | Rule::kw_weights => "`weights`",
+        Rule::kw_workload => "`workload`",
+        Rule::kw_floor => "`floor`",
+        Rule::friction_decl | Rule::kw_friction_in_cost => "`friction_in_cost`",
+        Rule::kw_on => "`on`",
+        Rule::kw_off => "`off`",
+        Rule::demand_decl | Rule::kw_demand_weight => "`demand_weight`",
+        Rule::xi_decl | Rule::kw_xi => "`xi`",
+        Rule::bounds_decl | Rule::kw_bounds => "`bounds`",
+        Rule::kw_none => "`none`",
+        Rule::kw_motor => "`motor`",
+        Rule::kw_friction => "`friction`",
+        Rule::solver_decl | Rule::kw_solver => "`solver`",
+        Rule::active_set | Rule::kw_active_set => "`active_set`",
+        Rule::kw_max_iterations => "`max_iterations`",
+        Rule::clarabel | Rule::kw_clarabel => "`clarabel`",
+        Rule::kw_power_limit => "`power_limit`",
+        Rule::header | Rule::kw_strategy => "`strategy`",
+        Rule::kw_vehicle => "`vehicle`",
+        Rule::kw_reference => "`reference`",
+        Rule::kw_estimate => "`estimate`",
+        Rule::kw_let => "`let`",
+        Rule::kw_schedule => "`schedule`",
+        Rule::kw_fuzzy => "`fuzzy`",
+        Rule::kw_over => "`over`",
+        _ => return None,
+    })
+}
+
+fn span_of(p: &Pair<Rule>) -> Span {
+    let s = p.as_span();
+    Span::new(s.start(), s.end())
+}
+
+fn is_keyword(rule: Rule) -> bool {
+    format!("{rule:?}").starts_with("kw_")
+}
+
+/// The children of a pair without the keyword tokens.
+fn kids(p: Pair<'_, Rule>) -> Vec<Pair<'_, Rule>> {
+    p.into_inner()
+        .filter(|c| !is_keyword(c.as_rule()))
+        .collect()
+}
+
+/// Closing-brace span of a pair whose text ends in `}`.
+fn close_of(p: &Pair<Rule>) -> Span {
+    let s = p.as_span();
+    Span::new(s.end() - 1, s.end())
+}
+
+struct Builder {
+    errors: Vec<Diagnostic>,
+}
+
+impl Builder {
+    fn file(&mut self, p: Pair<Rule>) -> File {
+        let span = span_of(&p);
+        let mut inner = p.into_inner();
+        let header = self.header(inner.next().expect("header"));
+        let mut items = Vec::new();
+        for item in inner {
+            if item.as_rule() == Rule::EOI {
+                continue;
+            }
+            items.push(self.item(item));
+        }
+        File {
+            header,
+            items,
+            span,
+        }
+    }
+
+    fn header(&mut self, p: Pair<Rule>) -> Header {
+        let span = span_of(&p);
+        let k = kids(p);
+        Header {
+            name: ident(&k[0]),
+            description: string(&k[1]),
+            span,
+        }
+    }
+
+    fn item(&mut self, p: Pair<Rule>) -> Item {
+        match p.as_rule() {
+            Rule::vehicle => {
+                let span = span_of(&p);
+                let k = kids(p);
+                let mut b = self.block(k.into_iter().next().expect("block"));
+                b.span = span;
+                Item::Vehicle(b)
+            }
+            Rule::reference => {
+                let span = span_of(&p);
+                let close = close_of(&p);
+                let limits = kids(p)
+                    .into_iter()
+                    .map(|l| {
+                        let span = span_of(&l);
+                        let k = kids(l);
+                        Limit {
+                            target: ident(&k[0]),
+                            expr: self.expr(k[1].clone()),
+                            span,
+                        }
+                    })
+                    .collect();
+                Item::Reference(Reference {
+                    limits,
+                    span,
+                    close,
+                })
+            }
+            Rule::estimate => {
+                let span = span_of(&p);
+                let k = kids(p);
+                Item::Estimate(Estimate {
+                    target: ident(&k[0]),
+                    expr: self.expr(k[1].clone()),
+                    span,
+                })
+            }
+            Rule::let_def => {
+                let span = span_of(&p);
+                let k = kids(p);
+                Item::Let(Let {
+                    name: ident(&k[0]),
+                    expr: self.expr(k[1].clone()),
+                    span,
+                })
+            }
+            Rule::schedule => Item::Schedule(self.schedule(p)),
+            Rule::fuzzy => Item::Fuzzy(self.fuzzy(p)),
+            Rule::controller => {
+                let span = span_of(&p);
+                let mut inner = p.into_inner();
+                let kw = inner.next().expect("keyword");
+                let kind = if kw.as_rule() == Rule::kw_fuzzy_pid {
+                    ControllerKind::FuzzyPid
+                } else {
+                    ControllerKind::Pid
+                };
+                let stage = ident(&inner.next().expect("stage"));
+                let body = self.block(inner.next().expect("block"));
+                Item::Controller(Controller {
+                    kind,
+                    stage,
+                    body,
+                    span,
+                })
+            }
+            Rule::allocate => Item::Allocate(self.allocate(p)),
+            r => unreachable!("item rule {r:?}"),
+        }
+    }
+
+    fn block(&mut self, p: Pair<Rule>) -> Block {
+        let span = span_of(&p);
+        let close = close_of(&p);
+        let entries = p
+            .into_inner()
+            .map(|e| {
+                let span = span_of(&e);
+                let mut inner = e.into_inner();
+                let key = ident(&inner.next().expect("key"));
+                let v = inner.next().expect("value");
+                let value = if v.as_rule() == Rule::block {
+                    EntryValue::Block(self.block(v))
+                } else {
+                    EntryValue::Expr(self.expr(v))
+                };
+                Entry { key, value, span }
+            })
+            .collect();
+        Block {
+            entries,
+            span,
+            close,
+        }
+    }
+
+    fn schedule(&mut self, p: Pair<Rule>) -> Schedule {
+        let span = span_of(&p);
+        let close = close_of(&p);
+        let mut name = None;
+        let mut param = None;
+        let mut description = None;
+        let mut entries = Vec::new();
+        for c in kids(p) {
+            match c.as_rule() {
+                Rule::ident if name.is_none() => name = Some(ident(&c)),
+                Rule::ident => param = Some(ident(&c)),
+                Rule::string => description = Some(string(&c)),
+                Rule::schedule_entries => {
+                    for e in c.into_inner() {
+                        let span = span_of(&e);
+                        let mut inner = e.into_inner();
+                        let at = self.expr(inner.next().expect("at"));
+                        let value = self.value(inner.next().expect("value"));
+                        entries.push(ScheduleEntry { at, value, span });
+                    }
+                }
+                r => unreachable!("schedule child {r:?}"),
+            }
+        }
+        Schedule {
+            name: name.expect("name"),
+            param: param.expect("param"),
+            description,
+            entries,
+            span,
+            close,
+        }
+    }
+
+    fn value(&mut self, p: Pair<Rule>) -> Value {
+        let inner = p.into_inner().next().expect("value child");
+        match inner.as_rule() {
+            Rule::vector => {
+                let span = span_of(&inner);
+                Value::Vector(inner.into_inner().map(|e| self.expr(e)).collect(), span)
+            }
+            _ => Value::Scalar(self.expr(inner)),
+        }
+    }
+
+    fn range(&mut self, p: Pair<Rule>) -> RangeLit {
+        let span = span_of(&p);
+        let mut inner = p.into_inner();
+        let lo = self.expr(inner.next().expect("lo"));
+        let hi = self.expr(inner.next().expect("hi"));
+        let unit = inner.next().map(|u| unit(&u));
+        RangeLit { lo, hi, unit, span }
+    }
+
+    fn fuzzy(&mut self, p: Pair<Rule>) -> Fuzzy {
+        let span = span_of(&p);
+        let close = close_of(&p);
+        let mut name = None;
+        let mut description = None;
+        let mut items = Vec::new();
+        for c in kids(p) {
+            match c.as_rule() {
+                Rule::ident => name = Some(ident(&c)),
+                Rule::string => description = Some(string(&c)),
+                Rule::input_decl => items.push(FuzzyItem::Input(self.variable(c))),
+                Rule::output_decl => items.push(FuzzyItem::Output(self.variable(c))),
+                Rule::terms_decl => items.push(FuzzyItem::Terms(self.terms(c))),
+                Rule::and_decl | Rule::implication_decl | Rule::aggregation_decl => {
+                    let kind = match c.as_rule() {
+                        Rule::and_decl => SettingKind::And,
+                        Rule::implication_decl => SettingKind::Implication,
+                        _ => SettingKind::Aggregation,
+                    };
+                    let span = span_of(&c);
+                    let k = kids(c);
+                    items.push(FuzzyItem::Setting(Setting {
+                        kind,
+                        value: ident(&k[0]),
+                        span,
+                    }));
+                }
+                Rule::defuzzifier_decl => {
+                    let span = span_of(&c);
+                    let k = kids(c);
+                    let method = ident(&k[0]);
+                    let resolution = k.get(1).map(|e| self.expr(e.clone()));
+                    items.push(FuzzyItem::Defuzzifier(DefuzzifierDecl {
+                        method,
+                        resolution,
+                        span,
+                    }));
+                }
+                Rule::rules_table => items.push(FuzzyItem::Table(self.table(c))),
+                Rule::if_rule => {
+                    let span = span_of(&c);
+                    let mut clauses: Vec<Clause> = kids(c).iter().map(clause).collect();
+                    let conclusion = clauses.pop().expect("conclusion");
+                    items.push(FuzzyItem::If(IfRule {
+                        conditions: clauses,
+                        conclusion,
+                        span,
+                    }));
+                }
+                r => unreachable!("fuzzy child {r:?}"),
+            }
+        }
+        Fuzzy {
+            name: name.expect("name"),
+            description,
+            items,
+            span,
+            close,
+        }
+    }
+
+    fn variable(&mut self, p: Pair<Rule>) -> Variable {
+        let span = span_of(&p);
+        let mut name = None;
+        let mut expr = None;
+        let mut range = None;
+        let mut universe = None;
+        for c in kids(p) {
+            match c.as_rule() {
+                Rule::ident => name = Some(ident(&c)),
+                Rule::expr => expr = Some(self.expr(c)),
+                Rule::range => range = Some(self.range(c)),
+                Rule::universe => {
+                    let r = c.into_inner().find(|x| x.as_rule() == Rule::range);
+                    universe = Some(self.range(r.expect("universe range")));
+                }
+                r => unreachable!("variable child {r:?}"),
+            }
+        }
+        Variable {
+            name: name.expect("name"),
+            expr,
+            range: range.expect("range"),
+            universe,
+            span,
+        }
+    }
+
+    fn terms(&mut self, p: Pair<Rule>) -> Terms {
+        let span = span_of(&p);
+        let mut k = kids(p).into_iter().peekable();
+        let target = match k.peek() {
+            Some(t) if t.as_rule() == Rule::ident => Some(ident(&k.next().expect("target"))),
+            _ => None,
+        };
+        let c = k.next().expect("terms kind");
+        let kind = match c.as_rule() {
+            Rule::uniform => TermsKind::Uniform(kids(c).iter().map(ident).collect()),
+            Rule::term_block => {
+                let close = close_of(&c);
+                let terms = c
+                    .into_inner()
+                    .map(|t| {
+                        let span = span_of(&t);
+                        let mut inner = t.into_inner();
+                        let name = ident(&inner.next().expect("term name"));
+                        let shape = ident(&inner.next().expect("shape"));
+                        let args = inner.map(|a| self.expr(a)).collect();
+                        TermDef {
+                            name,
+                            shape,
+                            args,
+                            span,
+                        }
+                    })
+                    .collect();
+                TermsKind::Explicit { terms, close }
+            }
+            r => unreachable!("terms child {r:?}"),
+        };
+        Terms { target, kind, span }
+    }
+
+    fn table(&mut self, p: Pair<Rule>) -> RuleTable {
+        let span = span_of(&p);
+        let close = close_of(&p);
+        let mut output = None;
+        let mut axes = Vec::new();
+        let mut header = Vec::new();
+        let mut rows = Vec::new();
+        for c in kids(p) {
+            match c.as_rule() {
+                Rule::ident if output.is_none() => output = Some(ident(&c)),
+                Rule::ident => axes.push(ident(&c)),
+                Rule::table_header => header = c.into_inner().map(|h| ident(&h)).collect(),
+                Rule::table_row => {
+                    let span = span_of(&c);
+                    let mut inner = c.into_inner();
+                    let label = ident(&inner.next().expect("label"));
+                    let mut cells = Vec::new();
+                    let mut cell_spans = Vec::new();
+                    for cell in inner {
+                        cell_spans.push(span_of(&cell));
+                        cells.push(if cell.as_rule() == Rule::blank {
+                            None
+                        } else {
+                            Some(ident(&cell))
+                        });
+                    }
+                    rows.push(TableRow {
+                        label,
+                        cells,
+                        cell_spans,
+                        span,
+                    });
+                }
+                r => unreachable!("table child {r:?}"),
+            }
+        }
+        RuleTable {
+            output: output.expect("output"),
+            axes,
+            header,
+            rows,
+            span,
+            close,
+        }
+    }
+
+    fn allocate(&mut self, p: Pair<Rule>) -> Allocate {
+        let span = span_of(&p);
+        let close = close_of(&p);
+        let mut inner = p.into_inner().skip(1).peekable();
+        let first = inner.next().expect("allocate kind");
+        if first.as_rule() == Rule::kw_equal {
+            return Allocate {
+                kind: AllocateKind::Equal,
+                span,
+            };
+        }
+        let mut items = Vec::new();
+        for c in inner {
+            let ispan = span_of(&c);
+            let kind = match c.as_rule() {
+                Rule::weights_decl => {
+                    let inner: Vec<_> = c.into_inner().skip(1).collect();
+                    if inner[0].as_rule() == Rule::kw_equal {
+                        AllocItemKind::WeightsEqual
+                    } else {
+                        let floor = inner
+                            .iter()
+                            .find(|x| x.as_rule() == Rule::expr)
+                            .map(|e| self.expr(e.clone()));
+                        AllocItemKind::WeightsWorkload { floor }
+                    }
+                }
+                Rule::friction_decl => {
+                    let on = c.into_inner().nth(1).map(|x| x.as_rule()) == Some(Rule::kw_on);
+                    AllocItemKind::FrictionInCost(on)
+                }
+                Rule::demand_decl => {
+                    let v = kids(c).into_iter().next().expect("value");
+                    AllocItemKind::DemandWeight(self.value(v))
+                }
+                Rule::xi_decl => {
+                    let e = kids(c).into_iter().next().expect("expr");
+                    AllocItemKind::Xi(self.expr(e))
+                }
+                Rule::bounds_decl => {
+                    let bounds = c
+                        .into_inner()
+                        .skip(1)
+                        .filter_map(|b| match b.as_rule() {
+                            Rule::kw_motor => Some((BoundKind::Motor, span_of(&b))),
+                            Rule::kw_friction => Some((BoundKind::Friction, span_of(&b))),
+                            _ => None,
+                        })
+                        .collect();
+                    AllocItemKind::Bounds(bounds)
+                }
+                Rule::solver_decl => {
+                    let s = kids(c).into_iter().next().expect("solver");
+                    let is_active_set = s.as_rule() == Rule::active_set;
+                    let e = kids(s).into_iter().next().map(|e| self.expr(e));
+                    if is_active_set {
+                        AllocItemKind::ActiveSet { max_iterations: e }
+                    } else {
+                        AllocItemKind::Clarabel { power_limit: e }
+                    }
+                }
+                r => unreachable!("allocation child {r:?}"),
+            };
+            items.push(AllocItem { kind, span: ispan });
+        }
+        Allocate {
+            kind: AllocateKind::Optimal { items, close },
+            span,
+        }
+    }
+
+    // -----------------------------------------------------------------------------------------
+    // Expressions
+
+    fn expr(&mut self, p: Pair<Rule>) -> Expr {
+        let e = self.sum(p);
+        if depth(&e) > MAX_EXPR_DEPTH {
+            self.errors.push(
+                Diagnostic::new(e.span.range(), "expression too deeply nested")
+                    .with_label(format!("more than {MAX_EXPR_DEPTH} levels of operators"))
+                    .with_hint("split the expression into `let` definitions"),
+            );
+            return Expr {
+                kind: ExprKind::Number {
+                    value: 0.0,
+                    text: "0".into(),
+                    unit: None,
+                },
+                span: e.span,
+            };
+        }
+        e
+    }
+
+    /// Fold a chain `operand (op operand)*` to the left, giving up (with a diagnostic) past
+    /// [`MAX_EXPR_DEPTH`] so the tree stays shallow enough for recursive passes.
+    fn sum(&mut self, p: Pair<Rule>) -> Expr {
+        let mut inner = p.into_inner();
+        let mut acc = self.term(inner.next().expect("term"));
+        while let Some(op) = inner.next() {
+            let rhs = self.term(inner.next().expect("term"));
+            let op = if op.as_str() == "+" {
+                BinOp::Add
+            } else {
+                BinOp::Sub
+            };
+            acc = binary(op, acc, rhs);
+            if depth_capped(&acc) {
+                return acc;
+            }
+        }
+        acc
+    }
+
+    fn term(&mut self, p: Pair<Rule>) -> Expr {
+        let mut inner = p.into_inner();
+        let mut acc = self.unary(inner.next().expect("unary"));
+        while let Some(op) = inner.next() {
+            let rhs = self.unary(inner.next().expect("unary"));
+            let op = if op.as_str() == "*" {
+                BinOp::Mul
+            } else {
+                BinOp::Div
+            };
+            acc = binary(op, acc, rhs);
+            if depth_capped(&acc) {
+                return acc;
+            }
+        }
+        acc
+    }
+
+    fn unary(&mut self, p: Pair<Rule>) -> Expr {
+        let mut negs = Vec::new();
+        let mut power = None;
+        for c in p.into_inner() {
+            match c.as_rule() {
+                Rule::neg => negs.push(span_of(&c)),
+                _ => power = Some(self.power(c)),
+            }
+        }
+        wrap_negs(negs, power.expect("power"))
+    }
+
+    fn power(&mut self, p: Pair<Rule>) -> Expr {
+        // operand (^ exponent)*, right-associative; each exponent may carry leading minus signs.
+        let mut inner = p.into_inner();
+        let base = self.postfix(inner.next().expect("postfix"));
+        let mut chain: Vec<(Vec<Span>, Expr)> = Vec::new();
+        while inner.next().is_some() {
+            let ex = inner.next().expect("exponent");
+            let mut negs = Vec::new();
+            let mut operand = None;
+            for c in ex.into_inner() {
+                match c.as_rule() {
+                    Rule::neg => negs.push(span_of(&c)),
+                    _ => operand = Some(self.postfix(c)),
+                }
+            }
+            chain.push((negs, operand.expect("exponent operand")));
+            if chain.len() > MAX_EXPR_DEPTH {
+                break;
+            }
+        }
+        let mut operands: Vec<Expr> = vec![base];
+        let mut negs_before: Vec<Vec<Span>> = vec![Vec::new()];
+        for (n, e) in chain {
+            negs_before.push(n);
+            operands.push(e);
+        }
+        let mut acc = operands.pop().expect("operand");
+        let mut acc_negs = negs_before.pop().expect("negs");
+        while let Some(lhs) = operands.pop() {
+            let rhs = wrap_negs(acc_negs, acc);
+            acc = binary(BinOp::Pow, lhs, rhs);
+            acc_negs = negs_before.pop().expect("negs");
+        }
+        wrap_negs(acc_negs, acc)
+    }
+
+    fn postfix(&mut self, p: Pair<Rule>) -> Expr {
+        let mut inner = p.into_inner();
+        let base = self.primary(inner.next().expect("primary"));
+        match inner.next() {
+            None => base,
+            Some(idx) => {
+                let ispan = span_of(&idx);
+                let int = idx.into_inner().next().expect("integer");
+                let index = match int.as_str().parse::<usize>() {
+                    Ok(i) => i,
+                    Err(_) => {
+                        self.errors.push(
+                            Diagnostic::new(span_of(&int).range(), "index too large")
+                                .with_label("not a component index"),
+                        );
+                        0
+                    }
+                };
+                let span = base.span.to(ispan);
+                Expr {
+                    kind: ExprKind::Index {
+                        base: Box::new(base),
+                        index,
+                        index_span: ispan,
+                    },
+                    span,
+                }
+            }
+        }
+    }
+
+    fn primary(&mut self, p: Pair<Rule>) -> Expr {
+        let span = span_of(&p);
+        let kind = match p.as_rule() {
+            Rule::quantity => {
+                let mut inner = p.into_inner();
+                let num = inner.next().expect("number");
+                let text = num.as_str().to_string();
+                let value = text.parse::<f64>().unwrap_or(f64::NAN);
+                if !value.is_finite() {
+                    self.errors.push(
+                        Diagnostic::new(span_of(&num).range(), "number out of range")
+                            .with_label("not a finite 64-bit float"),
+                    );
+                }
+                let unit = inner.next().map(|u| unit(&u));
+                ExprKind::Number { value, text, unit }
+            }
+            Rule::call => {
+                let mut inner = p.into_inner();
+                let func = ident(&inner.next().expect("function"));
+                let args = inner.map(|a| self.expr(a)).collect();
+                ExprKind::Call { func, args }
+            }
+            Rule::wheel_ref => {
+                let mut inner = p.into_inner();
+                let signal = ident(&inner.next().expect("signal"));
+                let wheel = ident(&inner.next().expect("wheel"));
+                ExprKind::Wheel { signal, wheel }
+            }
+            Rule::ident => ExprKind::Name(ident(&p)),
+            Rule::paren => {
+                let e = self.expr(p.into_inner().next().expect("expr"));
+                ExprKind::Paren(Box::new(e))
+            }
+            r => unreachable!("primary {r:?}"),
+        };
+        Expr { kind, span }
+    }
+}
+
+fn binary(op: BinOp, lhs: Expr, rhs: Expr) -> Expr {
+    let span = lhs.span.to(rhs.span);
+    Expr {
+        kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
+        span,
+    }
+}
+
+fn wrap_negs(mut negs: Vec<Span>, mut e: Expr) -> Expr {
+    // Past the depth limit the count no longer matters: `expr` reports the tree as too deep.
+    negs.truncate(MAX_EXPR_DEPTH + 1);
+    for s in negs.into_iter().rev() {
+        let span = s.to(e.span);
+        e = Expr {
+            kind: ExprKind::Neg(Box::new(e)),
+            span,
+        };
+    }
+    e
+}
+
+/// Depth of an expression tree, computed without recursion deeper than the tree's left spine.
+fn depth(e: &Expr) -> usize {
+    // Iterative with an explicit stack, so a pathological tree cannot overflow here either.
+    let mut max = 0;
+    let mut stack = vec![(e, 1usize)];
+    while let Some((e, d)) = stack.pop() {
+        max = max.max(d);
+        match &e.kind {
+            ExprKind::Number { .. } | ExprKind::Name(_) | ExprKind::Wheel { .. } => {}
+            ExprKind::Call { args, .. } => stack.extend(args.iter().map(|a| (a, d + 1))),
+            ExprKind::Index { base, .. } => stack.push((base, d + 1)),
+            ExprKind::Neg(x) | ExprKind::Paren(x) => stack.push((x, d + 1)),
+            ExprKind::Binary(_, a, b) => {
+                stack.push((a, d + 1));
+                stack.push((b, d + 1));
+            }
+        }
+    }
+    max
+}
+
+/// Stop folding a chain once the left spine is already too deep; `expr` then reports it.
+fn depth_capped(e: &Expr) -> bool {
+    let mut d = 0;
+    let mut cur = e;
+    while let ExprKind::Binary(_, lhs, _) = &cur.kind {
+        d += 1;
+        if d > MAX_EXPR_DEPTH {
+            return true;
+        }
+        cur = lhs;
+    }
+    false
+}
+
+fn ident(p: &Pair<Rule>) -> Ident {
+    Ident {
+        name: p.as_str().to_string(),
+        span: span_of(p),
+    }
+}
+
+fn unit(p: &Pair<Rule>) -> Unit {
+    Unit {
+        text: p.as_str().to_string(),
+        span: span_of(p),
+    }
+}
+
+fn clause(p: &Pair<Rule>) -> Clause {
+    let k: Vec<_> = p
+        .clone()
+        .into_inner()
+        .filter(|c| !is_keyword(c.as_rule()))
+        .collect();
+    Clause {
+        variable: ident(&k[0]),
+        term: ident(&k[1]),
+        span: span_of(p),
+    }
+}
+
+fn string(p: &Pair<Rule>) -> Str {
+    let raw = p
+        .clone()
+        .into_inner()
+        .next()
+        .map(|i| i.as_str().to_string())
+        .unwrap_or_default();
+    let mut text = String::new();
+    let mut chars = raw.chars();
+    while let Some(c) = chars.next() {
+        if c == '\\' {
+            match chars.next() {
+                Some('n') => text.push('\n'),
+                Some('t') => text.push('\t'),
+                Some(other) => text.push(other),
+                None => {}
+            }
+        } else {
+            text.push(c);
+        }
+    }
+    Str {
+        text,
+        raw,
+        span: span_of(p),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deep_brackets_are_a_diagnostic_not_a_crash() {
+        let src = format!(
+            "strategy x \"\" let a = {}1{}",
+            "(".repeat(20_000),
+            ")".repeat(20_000)
+        );
+        let err = parse(&src).unwrap_err();
+        assert!(err.as_slice()[0].message.contains("nested too deeply"));
+    }
+
+    #[test]
+    fn long_operator_chains_are_a_diagnostic_not_a_crash() {
+        let src = format!("strategy x \"\" let a = 1{}", " + 1".repeat(100_000));
+        let err = parse(&src).unwrap_err();
+        assert!(err.as_slice()[0].message.contains("too deeply nested"));
+        let src = format!("strategy x \"\" let a = {}1", "-".repeat(100_000));
+        assert!(parse(&src).is_err());
+        let src = format!("strategy x \"\" let a = 2{}", "^2".repeat(100_000));
+        assert!(parse(&src).is_err());
+    }
+
+    #[test]
+    fn power_is_right_associative_and_binds_tighter_than_minus() {
+        let f = parse("strategy x \"\" let a = -2^-3^4").unwrap();
+        let Item::Let(l) = &f.items[0] else { panic!() };
+        let ExprKind::Neg(inner) = &l.expr.kind else {
+            panic!("{:?}", l.expr)
+        };
+        let ExprKind::Binary(BinOp::Pow, _, rhs) = &inner.kind else {
+            panic!()
+        };
+        assert!(matches!(rhs.kind, ExprKind::Neg(_)));
+    }
+}

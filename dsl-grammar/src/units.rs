@@ -1,0 +1,213 @@
+//! Physical dimensions and units: unit text → SI factor and dimension, dimension arithmetic.
+//!
+//! Dimensions are exponents of mass, length and time; angles are dimensionless (rad = 1,
+//! deg = π/180), so `rad/s` and `1/s` are the same dimension. A bare number has no fixed
+//! dimension ([`Dim::Any`]): it is taken as already in SI and fits wherever it is used, which is
+//! what makes formulas like `atan(0.02 * mu * g)` (eq 5, whose 0.02 silently carries s²/m)
+//! writable. A number *with* a unit has exactly that unit's dimension and is checked.
+
+use std::fmt;
+
+/// Exponents of (kg, m, s), or "any" for expressions built from bare numbers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dim {
+    Known([i8; 3]),
+    Any,
+}
+
+impl Dim {
+    pub const NONE: Dim = Dim::Known([0, 0, 0]);
+    pub const KG: Dim = Dim::Known([1, 0, 0]);
+    pub const M: Dim = Dim::Known([0, 1, 0]);
+    pub const S: Dim = Dim::Known([0, 0, 1]);
+    pub const PER_S: Dim = Dim::Known([0, 0, -1]);
+    pub const PER_S2: Dim = Dim::Known([0, 0, -2]);
+    pub const M_PER_S: Dim = Dim::Known([0, 1, -1]);
+    pub const M_PER_S2: Dim = Dim::Known([0, 1, -2]);
+    pub const N: Dim = Dim::Known([1, 1, -2]);
+    pub const NM: Dim = Dim::Known([1, 2, -2]);
+    pub const W: Dim = Dim::Known([1, 2, -3]);
+    pub const KG_M2: Dim = Dim::Known([1, 2, 0]);
+
+    pub fn times(self, other: Dim) -> Dim {
+        match (self, other) {
+            (Dim::Known(a), Dim::Known(b)) => Dim::Known([a[0] + b[0], a[1] + b[1], a[2] + b[2]]),
+            _ => Dim::Any,
+        }
+    }
+
+    pub fn per(self, other: Dim) -> Dim {
+        self.times(other.powi(-1))
+    }
+
+    pub fn powi(self, n: i32) -> Dim {
+        match self {
+            Dim::Known(a) => {
+                let e = |x: i8| (x as i32 * n).clamp(-100, 100) as i8;
+                Dim::Known([e(a[0]), e(a[1]), e(a[2])])
+            }
+            Dim::Any => Dim::Any,
+        }
+    }
+
+    /// Square root: halves the exponents when they are all even, otherwise unknown.
+    pub fn sqrt(self) -> Dim {
+        match self {
+            Dim::Known(a) if a.iter().all(|x| x % 2 == 0) => {
+                Dim::Known([a[0] / 2, a[1] / 2, a[2] / 2])
+            }
+            _ => Dim::Any,
+        }
+    }
+
+    /// True when the two can stand for the same quantity (either unknown, or equal).
+    pub fn fits(self, other: Dim) -> bool {
+        match (self, other) {
+            (Dim::Known(a), Dim::Known(b)) => a == b,
+            _ => true,
+        }
+    }
+
+    pub fn is_dimensionless(self) -> bool {
+        self.fits(Dim::NONE)
+    }
+
+    /// The more informative of two fitting dimensions.
+    pub fn join(self, other: Dim) -> Dim {
+        match self {
+            Dim::Any => other,
+            known => known,
+        }
+    }
+}
+
+impl fmt::Display for Dim {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let Dim::Known(e) = *self else {
+            return f.write_str("any");
+        };
+        let named = match e {
+            [0, 0, 0] => Some("1 (dimensionless, e.g. rad)"),
+            [1, 0, 0] => Some("kg"),
+            [0, 1, 0] => Some("m"),
+            [0, 0, 1] => Some("s"),
+            [0, 0, -1] => Some("1/s (e.g. rad/s)"),
+            [0, 0, -2] => Some("1/s^2 (e.g. rad/s^2)"),
+            [0, 1, -1] => Some("m/s"),
+            [0, 1, -2] => Some("m/s^2"),
+            [1, 1, -2] => Some("N"),
+            [1, 2, -2] => Some("N*m"),
+            [1, 2, -3] => Some("W"),
+            [1, 2, 0] => Some("kg*m^2"),
+            [1, 0, -1] => Some("N*s/m"),
+            [1, 2, -1] => Some("N*m*s"),
+            _ => None,
+        };
+        if let Some(n) = named {
+            return f.write_str(n);
+        }
+        let mut num = Vec::new();
+        let mut den = Vec::new();
+        for (name, x) in ["kg", "m", "s"].iter().zip(e) {
+            match x {
+                0 => {}
+                1 => num.push(name.to_string()),
+                x if x > 0 => num.push(format!("{name}^{x}")),
+                -1 => den.push(name.to_string()),
+                x => den.push(format!("{name}^{}", -x)),
+            }
+        }
+        let num = if num.is_empty() {
+            "1".to_string()
+        } else {
+            num.join("*")
+        };
+        if den.is_empty() {
+            f.write_str(&num)
+        } else {
+            write!(f, "{num}/{}", den.join("/"))
+        }
+    }
+}
+
+/// One unit name: SI factor and dimension.
+fn base_unit(name: &str) -> Option<(f64, [i8; 3])> {
+    use std::f64::consts::PI;
+    Some(match name {
+        "kg" => (1.0, [1, 0, 0]),
+        "m" => (1.0, [0, 1, 0]),
+        "km" => (1000.0, [0, 1, 0]),
+        "cm" => (0.01, [0, 1, 0]),
+        "mm" => (0.001, [0, 1, 0]),
+        "s" => (1.0, [0, 0, 1]),
+        "ms" => (0.001, [0, 0, 1]),
+        "h" => (3600.0, [0, 0, 1]),
+        "rad" => (1.0, [0, 0, 0]),
+        "mrad" => (0.001, [0, 0, 0]),
+        "deg" => (PI / 180.0, [0, 0, 0]),
+        "rpm" => (2.0 * PI / 60.0, [0, 0, -1]),
+        "Hz" => (1.0, [0, 0, -1]),
+        "N" => (1.0, [1, 1, -2]),
+        "kN" => (1000.0, [1, 1, -2]),
+        "W" => (1.0, [1, 2, -3]),
+        "kW" => (1000.0, [1, 2, -3]),
+        "J" => (1.0, [1, 2, -2]),
+        "kJ" => (1000.0, [1, 2, -2]),
+        _ => return None,
+    })
+}
+
+/// Parse unit text such as `kN/rad` or `kg*m^2` into (SI factor, dimension). `None` if the text
+/// is not a unit (the grammar only admits known names, so this is a safety net).
+pub fn parse_unit(text: &str) -> Option<(f64, Dim)> {
+    let mut factor = 1.0f64;
+    let mut dim = Dim::NONE;
+    let mut rest = text;
+    let mut divide = false;
+    loop {
+        let end = rest.find(['*', '/']).unwrap_or(rest.len());
+        let atom = &rest[..end];
+        let (name, exp) = match atom.split_once('^') {
+            Some((n, e)) => (n, e.parse::<i32>().ok()?),
+            None => (atom, 1),
+        };
+        let exp = exp.clamp(-20, 20);
+        let (f, d) = base_unit(name)?;
+        let exp = if divide { -exp } else { exp };
+        factor *= f.powi(exp);
+        dim = dim.times(Dim::Known(d).powi(exp));
+        if end == rest.len() {
+            break;
+        }
+        divide = rest.as_bytes()[end] == b'/';
+        rest = &rest[end + 1..];
+    }
+    Some((factor, dim))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compound_units_convert_to_si() {
+        let (f, d) = parse_unit("kN/rad").unwrap();
+        assert_eq!((f, d), (1000.0, Dim::N));
+        let (f, d) = parse_unit("km/h").unwrap();
+        assert!((f - 1.0 / 3.6).abs() < 1e-12);
+        assert_eq!(d, Dim::M_PER_S);
+        let (f, d) = parse_unit("kg*m^2").unwrap();
+        assert_eq!((f, d), (1.0, Dim::KG_M2));
+        let (f, d) = parse_unit("rpm").unwrap();
+        assert!((f * 1200.0 - 125.663_706_143_591_7).abs() < 1e-9);
+        assert_eq!(d, Dim::PER_S);
+        assert_eq!(parse_unit("N*m*s/rad").unwrap().1, Dim::Known([1, 2, -1]));
+        assert_eq!(parse_unit("furlong"), None);
+    }
+
+    #[test]
+    fn dimensions_print_readably() {
+        assert_eq!(Dim::NM.to_string(), "N*m");
+        assert_eq!(Dim::Known([0, 2, -1]).to_string(), "m^2/s");
+    }
+}
