@@ -1,8 +1,29 @@
 //! SVG plots of runs with plotters: trajectory with cone lines, yaw rate, sideslip, β–β̇ phase plane, wheel torques.
+//!
+//! Every plot overlays all strategies of one scenario, as the paper's Figs 5 and 7 do: solid
+//! lines are the vehicle, dashed lines of the same colour the μ-limited reference each run was
+//! graded against. Traces are drawn every [`PLOT_DECIMATION`]th sample (10 ms at 1 kHz).
 
 use std::path::{Path, PathBuf};
 
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::metrics::{STABILITY_BETA, STABILITY_BETA_RATE};
+use super::record::Sample;
 use super::{Run, Scenario};
+
+/// Samples between plotted points.
+pub const PLOT_DECIMATION: usize = 10;
+
+const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+];
 
 /// Why the plots could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -23,19 +44,408 @@ pub enum PlotError {
         /// plotters' message.
         message: String,
     },
+    /// There is nothing to plot.
+    #[error("no runs to plot")]
+    NoRuns,
 }
 
-/// Write the comparison plots of `runs` (strategy name, run) on `scenario` into `dir`; returns
-/// the files written.
+/// One line of a plot.
+struct Line {
+    label: Option<String>,
+    points: Vec<(f64, f64)>,
+    color: RGBColor,
+    dashed: bool,
+    width: u32,
+    /// Whether the axis ranges are fitted to this line (guides such as the stability boundary
+    /// are drawn across whatever range the data needs, clipped to it).
+    fit: bool,
+}
+
+/// One panel: title, axis labels and lines.
+struct Panel {
+    title: String,
+    x_label: &'static str,
+    y_label: &'static str,
+    lines: Vec<Line>,
+}
+
+fn colour(index: usize) -> RGBColor {
+    PALETTE[index % PALETTE.len()]
+}
+
+fn decimated(run: &Run) -> impl Iterator<Item = &Sample> + Clone {
+    run.trace.samples.iter().step_by(PLOT_DECIMATION)
+}
+
+/// Padded bounds of every point of `lines`; a degenerate range is widened to ±1.
+fn bounds(lines: &[Line]) -> ((f64, f64), (f64, f64)) {
+    let mut x = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut y = (f64::INFINITY, f64::NEG_INFINITY);
+    for (px, py) in lines
+        .iter()
+        .filter(|line| line.fit)
+        .flat_map(|line| line.points.iter())
+    {
+        if px.is_finite() && py.is_finite() {
+            x = (x.0.min(*px), x.1.max(*px));
+            y = (y.0.min(*py), y.1.max(*py));
+        }
+    }
+    let pad = |(low, high): (f64, f64), fraction: f64| {
+        if !(low.is_finite() && high.is_finite()) {
+            (-1.0, 1.0)
+        } else if high - low < 1e-9 {
+            (low - 1.0, high + 1.0)
+        } else {
+            let margin = fraction * (high - low);
+            (low - margin, high + margin)
+        }
+    };
+    (pad(x, 0.02), pad(y, 0.08))
+}
+
+/// The parts of the segments of `points` inside the box (Liang–Barsky), as one polyline of the
+/// clipped segment ends; guides are straight lines, so this is exact for them.
+fn clip_polyline(points: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    for pair in points.windows(2) {
+        let ((ax, ay), (bx, by)) = (pair[0], pair[1]);
+        let (dx, dy) = (bx - ax, by - ay);
+        let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+        let edges = [
+            (-dx, ax - x.0),
+            (dx, x.1 - ax),
+            (-dy, ay - y.0),
+            (dy, y.1 - ay),
+        ];
+        let mut visible = true;
+        for (p, q) in edges {
+            if p == 0.0 {
+                if q < 0.0 {
+                    visible = false;
+                }
+            } else {
+                let t = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(t);
+                } else {
+                    t1 = t1.min(t);
+                }
+            }
+        }
+        if visible && t0 <= t1 {
+            out.push((ax + t0 * dx, ay + t0 * dy));
+            out.push((ax + t1 * dx, ay + t1 * dy));
+        }
+    }
+    out
+}
+
+fn draw_error(path: &Path, error: impl std::fmt::Display) -> PlotError {
+    PlotError::Draw {
+        path: path.to_path_buf(),
+        message: error.to_string(),
+    }
+}
+
+fn draw_panel(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    panel: &Panel,
+    path: &Path,
+) -> Result<(), PlotError> {
+    let ((x0, x1), (y0, y1)) = bounds(&panel.lines);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|e| draw_error(path, e))?;
+    chart
+        .configure_mesh()
+        .x_desc(panel.x_label)
+        .y_desc(panel.y_label)
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| draw_error(path, e))?;
+    let mut labelled = false;
+    for line in &panel.lines {
+        let style = ShapeStyle::from(&line.color).stroke_width(line.width);
+        let clipped;
+        let points: &[(f64, f64)] = if line.fit {
+            &line.points
+        } else {
+            clipped = clip_polyline(&line.points, (x0, x1), (y0, y1));
+            &clipped
+        };
+        if points.len() < 2 {
+            continue;
+        }
+        let points = points.iter().copied();
+        let drawn = if line.dashed {
+            chart.draw_series(DashedLineSeries::new(points, 6, 4, style))
+        } else {
+            chart.draw_series(LineSeries::new(points, style))
+        }
+        .map_err(|e| draw_error(path, e))?;
+        if let Some(label) = &line.label {
+            labelled = true;
+            let legend_colour = line.color;
+            drawn.label(label.as_str()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], legend_colour.stroke_width(2))
+            });
+        }
+    }
+    if labelled {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| draw_error(path, e))?;
+    }
+    Ok(())
+}
+
+fn write_figure(
+    path: &Path,
+    size: (u32, u32),
+    layout: (usize, usize),
+    panels: &[Panel],
+) -> Result<(), PlotError> {
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| draw_error(path, e))?;
+    let areas = root.split_evenly(layout);
+    for (area, panel) in areas.iter().zip(panels.iter()) {
+        draw_panel(area, panel, path)?;
+    }
+    root.present().map_err(|e| draw_error(path, e))
+}
+
+fn trajectory(runs: &[(&str, &Run)], scenario: &Scenario) -> Panel {
+    let mut lines = Vec::new();
+    let x_end = runs
+        .iter()
+        .filter_map(|(_, run)| run.trace.samples.last().map(|s| s.x))
+        .fold(0.0_f64, f64::max);
+    let centre = scenario.course.centre_points(0.0, x_end.max(1.0), 400);
+    if !centre.is_empty() {
+        lines.push(Line {
+            label: Some("centre line".to_string()),
+            points: centre,
+            color: RGBColor(150, 150, 150),
+            dashed: true,
+            width: 1,
+            fit: true,
+        });
+    }
+    for lane in scenario.course.lanes() {
+        for y in [lane.left_y(), lane.right_y()] {
+            lines.push(Line {
+                label: None,
+                points: vec![(lane.x_start, y), (lane.x_end, y)],
+                color: BLACK,
+                dashed: false,
+                width: 2,
+                fit: true,
+            });
+        }
+    }
+    for (i, (name, run)) in runs.iter().enumerate() {
+        lines.push(Line {
+            label: Some((*name).to_string()),
+            points: decimated(run).map(|s| (s.x, s.y)).collect(),
+            color: colour(i),
+            dashed: false,
+            width: 2,
+            fit: true,
+        });
+    }
+    Panel {
+        title: format!("{}: trajectory (cone lines black)", scenario.name),
+        x_label: "x (m)",
+        y_label: "y (m)",
+        lines,
+    }
+}
+
+fn versus_time(
+    runs: &[(&str, &Run)],
+    title: String,
+    y_label: &'static str,
+    actual: fn(&Sample) -> f64,
+    reference: Option<fn(&Sample) -> f64>,
+) -> Panel {
+    let mut lines = Vec::new();
+    for (i, (name, run)) in runs.iter().enumerate() {
+        lines.push(Line {
+            label: Some((*name).to_string()),
+            points: decimated(run).map(|s| (s.time, actual(s))).collect(),
+            color: colour(i),
+            dashed: false,
+            width: 2,
+            fit: true,
+        });
+        if let Some(reference) = reference {
+            lines.push(Line {
+                label: None,
+                points: decimated(run).map(|s| (s.time, reference(s))).collect(),
+                color: colour(i),
+                dashed: true,
+                width: 1,
+                fit: true,
+            });
+        }
+    }
+    Panel {
+        title,
+        x_label: "time (s)",
+        y_label,
+        lines,
+    }
+}
+
+fn phase_plane(runs: &[(&str, &Run)], scenario: &Scenario) -> Panel {
+    let mut lines = Vec::new();
+    let mut beta_max = 0.01_f64;
+    for (i, (name, run)) in runs.iter().enumerate() {
+        let points: Vec<(f64, f64)> = decimated(run)
+            .map(|s| (s.sensors.beta.to_degrees(), s.sensors.beta_dot.to_degrees()))
+            .collect();
+        beta_max = points
+            .iter()
+            .map(|(b, _)| b.abs())
+            .filter(|b| b.is_finite())
+            .fold(beta_max, f64::max);
+        lines.push(Line {
+            label: Some((*name).to_string()),
+            points,
+            color: colour(i),
+            dashed: false,
+            width: 2,
+            fit: true,
+        });
+    }
+    // |2.49 β̇ + 9.55 β| = 1, drawn across the plotted β range (degrees on both axes).
+    let beta_edge = beta_max.to_radians() * 1.2;
+    for side in [-1.0, 1.0] {
+        let at = |beta: f64| {
+            (
+                beta.to_degrees(),
+                ((side - STABILITY_BETA * beta) / STABILITY_BETA_RATE).to_degrees(),
+            )
+        };
+        lines.push(Line {
+            label: (side > 0.0).then(|| "stability region |2.49 dβ/dt + 9.55 β| = 1".to_string()),
+            points: vec![at(-beta_edge), at(beta_edge)],
+            color: BLACK,
+            dashed: true,
+            width: 1,
+            fit: false,
+        });
+    }
+    Panel {
+        title: format!("{}: sideslip phase plane", scenario.name),
+        x_label: "β (deg)",
+        y_label: "dβ/dt (deg/s)",
+        lines,
+    }
+}
+
+fn torque_panels(runs: &[(&str, &Run)], scenario: &Scenario) -> Vec<Panel> {
+    (0..4)
+        .map(|wheel| {
+            let lines = runs
+                .iter()
+                .enumerate()
+                .map(|(i, (name, run))| Line {
+                    label: Some((*name).to_string()),
+                    points: decimated(run).map(|s| (s.time, s.torque[wheel])).collect(),
+                    color: colour(i),
+                    dashed: false,
+                    width: 2,
+                    fit: true,
+                })
+                .collect();
+            Panel {
+                title: format!("{}: {} motor torque", scenario.name, crate::WHEELS[wheel]),
+                x_label: "time (s)",
+                y_label: "torque (N·m)",
+                lines,
+            }
+        })
+        .collect()
+}
+
+/// Write the comparison plots of `runs` (strategy name, run) on `scenario` into `dir`:
+/// `SCENARIO-trajectory.svg`, `-yaw-rate.svg`, `-sideslip.svg`, `-phase-plane.svg`,
+/// `-torques.svg` and `-overview.svg` (all of them on one page). Returns the files written.
 pub fn write_plots(
     runs: &[(&str, &Run)],
     scenario: &Scenario,
     dir: &Path,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let _ = (runs, scenario);
+    if runs.is_empty() {
+        return Err(PlotError::NoRuns);
+    }
     std::fs::create_dir_all(dir).map_err(|source| PlotError::Io {
         path: dir.to_path_buf(),
         source,
     })?;
-    Ok(Vec::new())
+    let name = scenario.name;
+    let yaw = || {
+        versus_time(
+            runs,
+            format!("{name}: yaw rate (dashed: mu-limited desired)"),
+            "yaw rate (rad/s)",
+            |s| s.sensors.yaw_rate,
+            Some(|s| s.yaw_rate_ref),
+        )
+    };
+    let sideslip = || {
+        versus_time(
+            runs,
+            format!("{name}: sideslip (dashed: mu-limited desired)"),
+            "β (deg)",
+            |s| s.sensors.beta.to_degrees(),
+            Some(|s| s.sideslip_ref.to_degrees()),
+        )
+    };
+    let mut written = Vec::new();
+    let mut figure = |suffix: &str, size, layout, panels: Vec<Panel>| {
+        let path = dir.join(format!("{name}-{suffix}.svg"));
+        write_figure(&path, size, layout, &panels)?;
+        written.push(path);
+        Ok::<(), PlotError>(())
+    };
+    figure(
+        "trajectory",
+        (1200, 420),
+        (1, 1),
+        vec![trajectory(runs, scenario)],
+    )?;
+    figure("yaw-rate", (900, 450), (1, 1), vec![yaw()])?;
+    figure("sideslip", (900, 450), (1, 1), vec![sideslip()])?;
+    figure(
+        "phase-plane",
+        (700, 600),
+        (1, 1),
+        vec![phase_plane(runs, scenario)],
+    )?;
+    figure(
+        "torques",
+        (1200, 800),
+        (2, 2),
+        torque_panels(runs, scenario),
+    )?;
+    let mut overview = vec![
+        trajectory(runs, scenario),
+        yaw(),
+        sideslip(),
+        phase_plane(runs, scenario),
+    ];
+    overview.extend(torque_panels(runs, scenario).into_iter().take(2));
+    figure("overview", (1600, 1350), (3, 2), overview)?;
+    Ok(written)
 }
