@@ -1,5 +1,8 @@
 //! The baseline controller of the simulator tests: a speed PI with equal torque split and an optional traction limit.
 
+// Each test crate uses a different part of the baseline.
+#![allow(dead_code)]
+
 use yawc_runtime::{Command, Controller, Sensors};
 
 /// Speed PI on v_x,des − v_x → F_x,des, split equally over the four wheels; no yaw control.
@@ -52,8 +55,12 @@ impl Controller for Baseline {
         let mut torque = [fx_des * self.wheel_radius / 4.0; 4];
         if let Some(limit) = self.slip_limit {
             let reference = s.vx.abs().max(1.0);
-            for i in 0..4 {
-                let slip = (s.omega[i] * self.wheel_radius - s.vx) / reference;
+            for ((t, scale), omega) in torque
+                .iter_mut()
+                .zip(self.traction_scale.iter_mut())
+                .zip(s.omega.iter())
+            {
+                let slip = (omega * self.wheel_radius - s.vx) / reference;
                 let excess = slip.abs() - limit;
                 let target = if excess > 0.0 {
                     (1.0 - 10.0 * excess / limit).max(0.0)
@@ -61,13 +68,9 @@ impl Controller for Baseline {
                     1.0
                 };
                 // Cut fast, recover slowly.
-                let rate = if target < self.traction_scale[i] {
-                    0.2
-                } else {
-                    0.01
-                };
-                self.traction_scale[i] += rate * (target - self.traction_scale[i]);
-                torque[i] *= self.traction_scale[i];
+                let rate = if target < *scale { 0.2 } else { 0.01 };
+                *scale += rate * (target - *scale);
+                *t *= *scale;
             }
         }
         Command {
