@@ -1,7 +1,15 @@
 //! `yawc eval FILE --fuzzy NAME`: CSV of inputs on stdin → CSV of outputs on stdout.
+//!
+//! Like MATLAB's `evalfis`: the first line names the system's inputs (any order, each exactly
+//! once); every following line is one evaluation in physical units. The output has a header
+//! with the output's name and one value per row, printed so it reads back bit for bit. Blank
+//! lines are skipped. Errors name the line (and column) and exit 1.
 
+use std::io::{BufRead, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+use yawc_runtime::interp::Interpreter;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -12,7 +20,136 @@ pub struct Args {
     pub fuzzy: String,
 }
 
-pub fn run(_args: Args) -> ExitCode {
-    eprintln!("error: `yawc eval` is not built yet");
-    ExitCode::from(1)
+pub fn run(args: Args) -> ExitCode {
+    let stdin = std::io::stdin();
+    let stdout = std::io::stdout();
+    match execute(&args, stdin.lock(), stdout.lock()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            if !message.is_empty() {
+                eprintln!("error: {message}");
+            }
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn execute(args: &Args, input: impl BufRead, mut output: impl Write) -> Result<(), String> {
+    let display = args.file.display().to_string();
+    let bytes = std::fs::read(&args.file).map_err(|e| format!("cannot read {display}: {e}"))?;
+    let source = yawc_dsl::source_from_bytes(&bytes).map_err(|d| {
+        eprint!("{}", d.render(&display, &String::from_utf8_lossy(&bytes)));
+        String::new()
+    })?;
+    let strategy = yawc_dsl::compile(source).map_err(|d| {
+        eprint!("{}", d.render(&display, source));
+        String::new()
+    })?;
+    let Some(index) = strategy.fuzzy.iter().position(|f| f.name == args.fuzzy) else {
+        let names: Vec<&str> = strategy.fuzzy.iter().map(|f| f.name.as_str()).collect();
+        return Err(format!(
+            "{display} has no fuzzy system `{}`; fuzzy systems: {}",
+            args.fuzzy,
+            if names.is_empty() {
+                "none".to_string()
+            } else {
+                names.join(", ")
+            }
+        ));
+    };
+    let system = &strategy.fuzzy[index];
+    let input_names: Vec<&str> = system.inputs.iter().map(|i| i.name.as_str()).collect();
+    let mut interpreter = Interpreter::new(&strategy);
+
+    let write_error = |e: std::io::Error| format!("cannot write output: {e}");
+    // `column_of[k]` is the CSV column that feeds input k.
+    let mut column_of: Option<Vec<usize>> = None;
+    let mut values = vec![0.0; input_names.len()];
+    let mut header_columns = 0;
+    for (n, line) in input.lines().enumerate() {
+        let line_number = n + 1;
+        let line = line.map_err(|e| format!("stdin line {line_number}: {e}"))?;
+        let line = line.trim();
+        if line.is_empty() {
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        match &column_of {
+            None => {
+                column_of = Some(header(&cells, &input_names, &args.fuzzy, line_number)?);
+                header_columns = cells.len();
+                writeln!(output, "{}", system.output.name).map_err(write_error)?;
+            }
+            Some(columns) => {
+                if cells.len() != header_columns {
+                    return Err(format!(
+                        "stdin line {line_number}: expected {header_columns} values, found {}",
+                        cells.len()
+                    ));
+                }
+                for (k, &column) in columns.iter().enumerate() {
+                    let text = cells[column];
+                    values[k] = match text.parse::<f64>() {
+                        Ok(x) if x.is_finite() => x,
+                        _ => return Err(format!(
+                            "stdin line {line_number}, column {}: `{text}` is not a finite number",
+                            column + 1
+                        )),
+                    };
+                }
+                let out = interpreter.evaluate_fuzzy(index, &values).ok_or_else(|| {
+                    format!("fuzzy system `{}` could not be evaluated", args.fuzzy)
+                })?;
+                writeln!(output, "{out}").map_err(write_error)?;
+            }
+        }
+    }
+    if column_of.is_none() {
+        return Err(format!(
+            "stdin is empty: expected a CSV header naming the inputs of `{}`: {}",
+            args.fuzzy,
+            input_names.join(",")
+        ));
+    }
+    output.flush().map_err(write_error)
+}
+
+/// Maps the header's columns onto the system's inputs.
+fn header(
+    cells: &[&str],
+    inputs: &[&str],
+    system: &str,
+    line_number: usize,
+) -> Result<Vec<usize>, String> {
+    let mut column_of = vec![usize::MAX; inputs.len()];
+    for (column, name) in cells.iter().enumerate() {
+        let Some(k) = inputs.iter().position(|i| i == name) else {
+            return Err(format!(
+                "stdin line {line_number}, column {}: `{name}` is not an input of fuzzy system `{system}`; inputs: {}",
+                column + 1,
+                inputs.join(", ")
+            ));
+        };
+        if column_of[k] != usize::MAX {
+            return Err(format!(
+                "stdin line {line_number}, column {}: input `{name}` appears twice",
+                column + 1
+            ));
+        }
+        column_of[k] = column;
+    }
+    let missing: Vec<&str> = inputs
+        .iter()
+        .zip(&column_of)
+        .filter(|(_, &c)| c == usize::MAX)
+        .map(|(name, _)| *name)
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!(
+            "stdin line {line_number}: the header lacks input{} {} of fuzzy system `{system}`",
+            if missing.len() == 1 { "" } else { "s" },
+            missing.join(", ")
+        ));
+    }
+    Ok(column_of)
 }

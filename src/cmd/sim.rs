@@ -1,7 +1,19 @@
 //! `yawc sim FILE... --scenario NAME`: simulate strategies side by side.
+//!
+//! Every file is compiled first (all diagnostics are rendered before anything runs), then each
+//! strategy drives the built-in scenario from rest to finish. Output: a metrics table with one
+//! column per strategy on stdout (or, with `--json`, DESIGN.md's
+//! `{"scenario": NAME, "results": [{"strategy": NAME, "metrics": {...}}]}`); with `--out DIR`,
+//! one CSV time series per strategy, `metrics.json`, and SVG plots with all strategies
+//! overlaid.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use yawc_dsl::ir::Strategy;
+use yawc_runtime::interp::Interpreter;
+use yawc_runtime::sim::{self, Overrides, Run, Scenario};
+use yawc_runtime::Controller;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -31,7 +43,292 @@ pub struct Args {
     pub engine: String,
 }
 
-pub fn run(_args: Args) -> ExitCode {
-    eprintln!("error: `yawc sim` is not built yet");
-    ExitCode::from(1)
+/// Which implementation of a strategy runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Engine {
+    Interpreter,
+    Generated,
+}
+
+/// A compiled strategy ready to run.
+struct Entry {
+    file: PathBuf,
+    /// Unique among the entries (a repeated strategy name gets `-2`, `-3`, …).
+    name: String,
+    strategy: Strategy,
+    source_hash: String,
+}
+
+pub fn run(args: Args) -> ExitCode {
+    match execute(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            if !message.is_empty() {
+                eprintln!("error: {message}");
+            }
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn execute(args: &Args) -> Result<(), String> {
+    let engine = match args.engine.as_str() {
+        "interp" => Engine::Interpreter,
+        "generated" => Engine::Generated,
+        other => {
+            return Err(format!(
+                "unknown engine `{other}`; valid engines: interp, generated"
+            ))
+        }
+    };
+    let overrides = Overrides {
+        speed: args.speed.as_deref().map(parse_speed).transpose()?,
+        mu_low: args.mu_low,
+        mu_high: args.mu_high,
+    };
+    let scenario = sim::scenario(&args.scenario, &overrides).map_err(|e| e.to_string())?;
+    let entries = compile_all(&args.files)?;
+
+    let mut runs: Vec<(String, Run)> = Vec::with_capacity(entries.len());
+    for entry in &entries {
+        let mut controller = controller(entry, engine)?;
+        let result = sim::run(&scenario, controller.as_mut());
+        runs.push((entry.name.clone(), result));
+    }
+
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &args.scenario, &scenario, &runs)?;
+    }
+    if args.json {
+        let results: Vec<(&str, &sim::Metrics)> = runs
+            .iter()
+            .map(|(name, run)| (name.as_str(), &run.metrics))
+            .collect();
+        let value = sim::summary_json(&args.scenario, &results);
+        let text = serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?;
+        println!("{text}");
+    } else {
+        print!("{}", table(&args.scenario, &runs));
+    }
+    Ok(())
+}
+
+/// Parses `70km/h`, `70 km/h` or `19.4m/s` into m/s.
+fn parse_speed(text: &str) -> Result<f64, String> {
+    let text = text.trim();
+    let split = text
+        .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == '+' || c == 'e'))
+        .unwrap_or(text.len());
+    let (number, unit) = (text[..split].trim(), text[split..].trim());
+    let value: f64 = number.parse().map_err(|_| {
+        format!("invalid --speed `{text}`: expected a number with a unit, e.g. 70km/h")
+    })?;
+    if unit.is_empty() {
+        return Err(format!(
+            "invalid --speed `{text}`: give a unit, e.g. 70km/h or 19.4m/s"
+        ));
+    }
+    match yawc_dsl::units::parse_unit(unit) {
+        Some((factor, dim)) if dim == yawc_dsl::units::Dim::M_PER_S => Ok(value * factor),
+        _ => Err(format!(
+            "invalid --speed `{text}`: `{unit}` is not a unit of speed (use km/h or m/s)"
+        )),
+    }
+}
+
+/// Compiles every file, rendering all diagnostics; fails if any file fails.
+fn compile_all(files: &[PathBuf]) -> Result<Vec<Entry>, String> {
+    let mut entries = Vec::with_capacity(files.len());
+    let mut failed = false;
+    for file in files {
+        let display = file.display().to_string();
+        let bytes = match std::fs::read(file) {
+            Ok(bytes) => bytes,
+            Err(e) => {
+                eprintln!("error: cannot read {display}: {e}");
+                failed = true;
+                continue;
+            }
+        };
+        let source = match yawc_dsl::source_from_bytes(&bytes) {
+            Ok(source) => source,
+            Err(diagnostics) => {
+                eprint!(
+                    "{}",
+                    diagnostics.render(&display, &String::from_utf8_lossy(&bytes))
+                );
+                failed = true;
+                continue;
+            }
+        };
+        match yawc_dsl::compile(source) {
+            Ok(strategy) => {
+                let mut name = strategy.name.clone();
+                let mut n = 1;
+                while entries.iter().any(|e: &Entry| e.name == name) {
+                    n += 1;
+                    name = format!("{}-{n}", strategy.name);
+                }
+                entries.push(Entry {
+                    file: file.clone(),
+                    name,
+                    strategy,
+                    source_hash: yawc_dsl::sha256_hex(source.as_bytes()),
+                });
+            }
+            Err(diagnostics) => {
+                eprint!("{}", diagnostics.render(&display, source));
+                failed = true;
+            }
+        }
+    }
+    if failed {
+        Err(String::new())
+    } else {
+        Ok(entries)
+    }
+}
+
+/// The controller for one entry.
+fn controller(entry: &Entry, engine: Engine) -> Result<Box<dyn Controller>, String> {
+    match engine {
+        Engine::Interpreter => Ok(Box::new(Interpreter::new(&entry.strategy))),
+        Engine::Generated => {
+            // The generated crate has no lookup by source hash yet; the hash is what it will
+            // be keyed by.
+            let _ = &entry.source_hash;
+            Err(format!(
+                "no compiled-in controller for {}",
+                entry.file.display()
+            ))
+        }
+    }
+}
+
+/// CSV per strategy, `metrics.json`, and the overlaid SVG plots.
+fn write_outputs(
+    dir: &Path,
+    scenario_name: &str,
+    scenario: &Scenario,
+    runs: &[(String, Run)],
+) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let mut written = Vec::new();
+    for (name, run) in runs {
+        let path = dir.join(format!("{name}.csv"));
+        sim::write_csv(run, &path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        written.push(path);
+    }
+    let results: Vec<(&str, &sim::Metrics)> = runs
+        .iter()
+        .map(|(name, run)| (name.as_str(), &run.metrics))
+        .collect();
+    let json = dir.join("metrics.json");
+    sim::write_json(scenario_name, &results, &json)
+        .map_err(|e| format!("cannot write {}: {e}", json.display()))?;
+    written.push(json);
+    let overlaid: Vec<(&str, &Run)> = runs
+        .iter()
+        .map(|(name, run)| (name.as_str(), run))
+        .collect();
+    let plots = sim::write_plots(&overlaid, scenario, dir).map_err(|e| e.to_string())?;
+    written.extend(plots);
+    eprintln!("wrote {} files to {}", written.len(), dir.display());
+    Ok(())
+}
+
+/// The metrics DESIGN.md requires, first and in its order; every other metric follows
+/// alphabetically.
+const LEADING: [&str; 16] = [
+    "completed",
+    "yaw_rate_rms_error",
+    "yaw_rate_max_error",
+    "sideslip_rms_error",
+    "sideslip_max_error",
+    "yaw_rate_rms_error_intent",
+    "yaw_rate_max_error_intent",
+    "sideslip_rms_error_intent",
+    "sideslip_max_error_intent",
+    "path_rms_error",
+    "path_max_error",
+    "path_rms_error_intent",
+    "path_max_error_intent",
+    "max_abs_sideslip",
+    "cone_violations",
+    "max_lateral_deviation",
+];
+
+/// The side-by-side table: one row per metric, one column per strategy.
+fn table(scenario: &str, runs: &[(String, Run)]) -> String {
+    let columns: Vec<serde_json::Map<String, serde_json::Value>> = runs
+        .iter()
+        .map(|(_, run)| match serde_json::to_value(run.metrics) {
+            Ok(serde_json::Value::Object(map)) => map,
+            _ => serde_json::Map::new(),
+        })
+        .collect();
+    let mut keys: Vec<String> = LEADING
+        .iter()
+        .filter(|k| columns.iter().any(|c| c.contains_key(**k)))
+        .map(|k| k.to_string())
+        .collect();
+    let mut rest: Vec<String> = columns
+        .iter()
+        .flat_map(|c| c.keys().cloned())
+        .filter(|k| !keys.contains(k))
+        .collect();
+    rest.sort();
+    rest.dedup();
+    keys.extend(rest);
+
+    let mut rows: Vec<Vec<String>> = Vec::with_capacity(keys.len() + 1);
+    let mut header = vec![format!("scenario {scenario}")];
+    header.extend(runs.iter().map(|(name, _)| name.clone()));
+    rows.push(header);
+    for key in &keys {
+        let mut row = vec![key.clone()];
+        for column in &columns {
+            row.push(column.get(key).map_or_else(|| "-".to_string(), cell));
+        }
+        rows.push(row);
+    }
+    let widths: Vec<usize> = (0..=runs.len())
+        .map(|i| rows.iter().map(|r| r[i].chars().count()).max().unwrap_or(0))
+        .collect();
+    let mut out = String::new();
+    for (n, row) in rows.iter().enumerate() {
+        for (i, text) in row.iter().enumerate() {
+            if i == 0 {
+                out.push_str(&format!("{text:<width$}", width = widths[0]));
+            } else {
+                out.push_str(&format!("  {text:>width$}", width = widths[i]));
+            }
+        }
+        out.push('\n');
+        if n == 0 {
+            let total: usize = widths.iter().sum::<usize>() + 2 * runs.len();
+            out.push_str(&"-".repeat(total));
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// One table cell: booleans and integers as they are, reals with 4 significant digits.
+fn cell(value: &serde_json::Value) -> String {
+    match value {
+        serde_json::Value::Number(n) if n.is_f64() => {
+            let x = n.as_f64().unwrap_or(f64::NAN);
+            if x == 0.0 {
+                "0".to_string()
+            } else if x.abs() >= 1e4 || x.abs() < 1e-3 {
+                format!("{x:.3e}")
+            } else {
+                let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 6) as usize;
+                format!("{x:.digits$}")
+            }
+        }
+        serde_json::Value::Null => "NaN".to_string(),
+        other => other.to_string(),
+    }
 }

@@ -1,0 +1,174 @@
+//! `yawc eval`: CSV in, CSV out, bit-identical to the interpreter; located errors.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use yawc_runtime::interp::Interpreter;
+
+fn strategy_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("strategies")
+        .join(name)
+}
+
+fn eval(file: &Path, system: &str, stdin: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_yawc"))
+        .arg("eval")
+        .arg(file)
+        .args(["--fuzzy", system])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("yawc runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+#[test]
+fn every_fuzzy_system_matches_the_interpreter_bit_for_bit() {
+    let path = strategy_path("adaptive.yaw");
+    let source = std::fs::read_to_string(&path).unwrap();
+    let strategy = yawc_dsl::compile(&source).expect("adaptive.yaw compiles");
+    let mut interpreter = Interpreter::new(&strategy);
+    assert!(!strategy.fuzzy.is_empty());
+    for (index, system) in strategy.fuzzy.iter().enumerate() {
+        // A 9 × 9 grid over each input's physical range, 20 % beyond it on both sides.
+        let names: Vec<&str> = system.inputs.iter().map(|i| i.name.as_str()).collect();
+        let mut csv = names.join(",") + "\n";
+        let mut rows = Vec::new();
+        let grid = |input: usize, k: usize| {
+            let [lo, hi] = system.inputs[input].range;
+            let span = hi - lo;
+            lo - 0.2 * span + 1.4 * span * k as f64 / 8.0
+        };
+        let count = 9usize.pow(names.len() as u32);
+        for n in 0..count {
+            let mut row = Vec::new();
+            let mut rest = n;
+            for input in 0..names.len() {
+                row.push(grid(input, rest % 9));
+                rest /= 9;
+            }
+            csv += &row
+                .iter()
+                .map(|x| format!("{x:?}"))
+                .collect::<Vec<_>>()
+                .join(",");
+            csv += "\n";
+            rows.push(row);
+        }
+        let output = eval(&path, &system.name, &csv);
+        assert!(output.status.success(), "{}", text(&output.stderr));
+        let stdout = text(&output.stdout);
+        let mut lines = stdout.lines();
+        assert_eq!(lines.next(), Some(system.output.name.as_str()));
+        for row in &rows {
+            let printed: f64 = lines.next().expect("one line per row").parse().unwrap();
+            let direct = interpreter.evaluate_fuzzy(index, row).unwrap();
+            assert_eq!(
+                printed.to_bits(),
+                direct.to_bits(),
+                "{}: {row:?}",
+                system.name
+            );
+            let [lo, hi] = system.output.range;
+            assert!(printed >= lo.min(hi) - 1e-9 && printed <= lo.max(hi) + 1e-9);
+        }
+        assert_eq!(lines.next(), None);
+    }
+}
+
+#[test]
+fn header_order_does_not_matter_and_blank_lines_are_skipped() {
+    let path = strategy_path("adaptive.yaw");
+    let source = std::fs::read_to_string(&path).unwrap();
+    let strategy = yawc_dsl::compile(&source).unwrap();
+    let system = strategy.fuzzy.iter().find(|f| f.inputs.len() == 2).unwrap();
+    let (a, b) = (&system.inputs[0].name, &system.inputs[1].name);
+    let forward = eval(
+        &path,
+        &system.name,
+        &format!("{a},{b}\n0.01,0.5\n\n-0.02,0.3\n"),
+    );
+    let backward = eval(
+        &path,
+        &system.name,
+        &format!("{b}, {a}\n0.5,0.01\n0.3,-0.02\n"),
+    );
+    assert!(forward.status.success() && backward.status.success());
+    assert_eq!(forward.stdout, backward.stdout);
+    assert_eq!(text(&forward.stdout).lines().count(), 3);
+}
+
+#[test]
+fn bad_input_gives_a_located_error_and_exit_1() {
+    let path = strategy_path("adaptive.yaw");
+    let source = std::fs::read_to_string(&path).unwrap();
+    let strategy = yawc_dsl::compile(&source).unwrap();
+    let system = strategy.fuzzy.iter().find(|f| f.inputs.len() == 2).unwrap();
+    let (a, b) = (&system.inputs[0].name, &system.inputs[1].name);
+    let cases = [
+        (
+            format!("{a},bogus\n"),
+            "line 1, column 2: `bogus` is not an input".to_string(),
+        ),
+        (
+            format!("{a},{b}\n1,2\n3,x\n"),
+            "line 3, column 2: `x` is not a finite number".to_string(),
+        ),
+        (
+            format!("{a},{b}\n1,2,3\n"),
+            "line 2: expected 2 values, found 3".to_string(),
+        ),
+        (
+            format!("{a}\n"),
+            format!("line 1: the header lacks input {b}"),
+        ),
+        (
+            format!("{a},{a}\n"),
+            format!("line 1, column 2: input `{a}` appears twice"),
+        ),
+        (
+            format!("{a},{b}\nNaN,1\n"),
+            "line 2, column 1: `NaN` is not a finite number".to_string(),
+        ),
+        (String::new(), "stdin is empty".to_string()),
+    ];
+    for (stdin, expected) in cases {
+        let output = eval(&path, &system.name, &stdin);
+        assert_eq!(output.status.code(), Some(1), "{stdin:?}");
+        let stderr = text(&output.stderr);
+        assert!(stderr.contains(&expected), "{stdin:?}: {stderr}");
+    }
+    let output = eval(&path, "no_such_system", "x\n");
+    assert_eq!(output.status.code(), Some(1));
+    assert!(text(&output.stderr).contains(&format!("fuzzy systems: {}", strategy.fuzzy[0].name)));
+}
+
+#[test]
+fn a_file_with_errors_renders_diagnostics() {
+    let dir = std::env::temp_dir().join(format!("yawc-cli-eval-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("broken.yaw");
+    std::fs::write(
+        &bad,
+        "strategy broken \"no vehicle\"\nreference { limit yaw_rate nonsense }\n",
+    )
+    .unwrap();
+    let output = eval(&bad, "correction", "a\n");
+    assert_eq!(output.status.code(), Some(1));
+    let stderr = text(&output.stderr);
+    assert!(stderr.contains("broken.yaw:"), "{stderr}");
+    std::fs::remove_dir_all(&dir).ok();
+}

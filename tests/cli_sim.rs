@@ -1,0 +1,187 @@
+//! `yawc sim`: the comparison table, the JSON contract, CSV and SVG output, and errors.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn strategies() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("strategies");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "yaw"))
+        .collect();
+    files.sort();
+    files
+}
+
+fn yawc(args: &[&str], files: &[PathBuf]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_yawc"))
+        .arg("sim")
+        .args(files)
+        .args(args)
+        .output()
+        .expect("yawc runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn strategy_names(files: &[PathBuf]) -> Vec<String> {
+    files
+        .iter()
+        .map(|f| {
+            yawc_dsl::compile(&std::fs::read_to_string(f).unwrap())
+                .unwrap()
+                .name
+        })
+        .collect()
+}
+
+const REQUIRED: [&str; 14] = [
+    "yaw_rate_rms_error",
+    "yaw_rate_max_error",
+    "sideslip_rms_error",
+    "sideslip_max_error",
+    "path_rms_error",
+    "path_max_error",
+    "max_abs_sideslip",
+    "cone_violations",
+    "max_lateral_deviation",
+    "completed",
+    "yaw_rate_rms_error_intent",
+    "yaw_rate_max_error_intent",
+    "sideslip_rms_error_intent",
+    "sideslip_max_error_intent",
+];
+
+#[test]
+fn json_follows_the_design_contract() {
+    let files = strategies();
+    assert!(files.len() >= 3, "{files:?}");
+    let output = yawc(&["--scenario", "dlc-mu-split", "--json"], &files);
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let value: serde_json::Value = serde_json::from_slice(&output.stdout).expect("stdout is JSON");
+    assert_eq!(value["scenario"], "dlc-mu-split");
+    let results = value["results"].as_array().unwrap();
+    let names: Vec<&str> = results
+        .iter()
+        .map(|r| r["strategy"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, strategy_names(&files));
+    for result in results {
+        let metrics = result["metrics"].as_object().unwrap();
+        for key in REQUIRED {
+            assert!(metrics.contains_key(key), "missing {key}");
+        }
+        assert!(metrics["completed"].is_boolean());
+        assert!(metrics["yaw_rate_rms_error"].as_f64().unwrap() >= 0.0);
+    }
+}
+
+#[test]
+fn table_and_output_directory() {
+    let files = strategies();
+    let out = std::env::temp_dir().join(format!("yawc-cli-sim-{}", std::process::id()));
+    std::fs::remove_dir_all(&out).ok();
+    let output = yawc(
+        &["--scenario", "dlc-dry", "--out", out.to_str().unwrap()],
+        &files,
+    );
+    assert!(output.status.success(), "{}", text(&output.stderr));
+    let stdout = text(&output.stdout);
+    let header = stdout.lines().next().unwrap();
+    for name in strategy_names(&files) {
+        assert!(header.contains(&name), "{header}");
+        let csv = std::fs::read_to_string(out.join(format!("{name}.csv"))).unwrap();
+        assert!(csv.lines().count() > 100);
+    }
+    for key in ["yaw_rate_rms_error", "completed", "cone_violations"] {
+        assert!(stdout.lines().any(|l| l.starts_with(key)), "{stdout}");
+    }
+    let svgs: Vec<PathBuf> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+        .collect();
+    assert!(!svgs.is_empty());
+    for svg in svgs {
+        assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    }
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(metrics["scenario"], "dlc-dry");
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn overrides_change_the_run() {
+    let files = &strategies()[..1];
+    let slow = yawc(
+        &["--scenario", "dlc-dry", "--json", "--speed", "40km/h"],
+        files,
+    );
+    let fast = yawc(
+        &["--scenario", "dlc-dry", "--json", "--speed", "20m/s"],
+        files,
+    );
+    assert!(
+        slow.status.success() && fast.status.success(),
+        "{}",
+        text(&slow.stderr)
+    );
+    let speed = |o: &Output| {
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v["results"][0]["metrics"]["final_speed"].as_f64().unwrap()
+    };
+    assert!(speed(&slow) < speed(&fast));
+    let wet = yawc(
+        &["--scenario", "dlc-mu-split", "--json", "--mu-low", "0.1"],
+        files,
+    );
+    assert!(wet.status.success(), "{}", text(&wet.stderr));
+}
+
+#[test]
+fn errors_exit_1_with_a_message() {
+    let files = &strategies()[..1];
+    let unknown = yawc(&["--scenario", "moon-landing"], files);
+    assert_eq!(unknown.status.code(), Some(1));
+    let stderr = text(&unknown.stderr);
+    assert!(
+        stderr.contains("moon-landing") && stderr.contains("dlc-mu-split"),
+        "{stderr}"
+    );
+
+    let unitless = yawc(&["--scenario", "dlc-dry", "--speed", "70"], files);
+    assert_eq!(unitless.status.code(), Some(1));
+    assert!(text(&unitless.stderr).contains("give a unit"));
+    let wrong_unit = yawc(&["--scenario", "dlc-dry", "--speed", "70kg"], files);
+    assert_eq!(wrong_unit.status.code(), Some(1));
+
+    let engine = yawc(&["--scenario", "dlc-dry", "--engine", "warp"], files);
+    assert_eq!(engine.status.code(), Some(1));
+    assert!(text(&engine.stderr).contains("interp, generated"));
+
+    let dir = std::env::temp_dir().join(format!("yawc-cli-sim-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.yaw");
+    std::fs::write(&bad, "strategy bad \"oops\"\nvehicle { mass 12 parsecs }\n").unwrap();
+    let mut with_bad = files.to_vec();
+    with_bad.push(bad.clone());
+    let output = yawc(&["--scenario", "dlc-dry"], &with_bad);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(
+        text(&output.stderr).contains("bad.yaw:"),
+        "{}",
+        text(&output.stderr)
+    );
+    assert!(
+        output.stdout.is_empty(),
+        "nothing runs when a file has errors"
+    );
+    let missing = yawc(&["--scenario", "dlc-dry"], &[dir.join("absent.yaw")]);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(text(&missing.stderr).contains("cannot read"));
+    std::fs::remove_dir_all(&dir).ok();
+}
