@@ -1107,19 +1107,31 @@ impl<'a> Checker<'a> {
                 }
             }
         }
-        for &(name, _, _, _, example) in table {
-            if !seen.contains_key(name) {
-                let kw_span = if what == "vehicle" {
-                    head(b.span, "vehicle")
-                } else {
-                    r(b.span)
-                };
-                self.err(
-                    Diagnostic::new(kw_span, format!("missing {what} parameter `{name}`"))
-                        .with_label(format!("`{name}` is required"))
-                        .with_hint(format!("add `{name} {example}`")),
-                );
-            }
+        let missing: Vec<(&str, &str)> = table
+            .iter()
+            .filter(|p| !seen.contains_key(p.0))
+            .map(|p| (p.0, p.4))
+            .collect();
+        if !missing.is_empty() {
+            let kw_span = if what == "vehicle" {
+                head(b.span, "vehicle")
+            } else {
+                r(b.span)
+            };
+            let names: Vec<String> = missing.iter().map(|(n, _)| format!("`{n}`")).collect();
+            let adds: Vec<String> = missing.iter().map(|(n, e)| format!("`{n} {e}`")).collect();
+            self.err(
+                Diagnostic::new(
+                    kw_span,
+                    format!(
+                        "missing {what} parameter{} {}",
+                        if missing.len() == 1 { "" } else { "s" },
+                        names.join(", ")
+                    ),
+                )
+                .with_label("required here")
+                .with_hint(format!("add {}", adds.join(", "))),
+            );
         }
         out
     }

@@ -1,6 +1,11 @@
 //! `yawc fmt [--check] FILE...`: rewrite strategies in the canonical layout.
+//!
+//! Without `--check` each file is rewritten in place when its layout differs (and left
+//! untouched otherwise). With `--check` nothing is written; every file whose layout differs is
+//! named on stderr. Exit codes: 0 all canonical (or rewritten), 1 a file differs under
+//! `--check` or has a syntax error, 2 a file cannot be read or written.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(clap::Args)]
@@ -13,7 +18,49 @@ pub struct Args {
     pub check: bool,
 }
 
-pub fn run(_args: Args) -> ExitCode {
-    eprintln!("error: `yawc fmt` is not built yet");
-    ExitCode::from(1)
+pub fn run(args: Args) -> ExitCode {
+    let mut worst = 0u8;
+    for path in &args.files {
+        worst = worst.max(format_one(path, args.check));
+    }
+    ExitCode::from(worst)
+}
+
+fn format_one(path: &Path, check: bool) -> u8 {
+    let name = path.display().to_string();
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) => {
+            eprintln!("error: cannot read {name}: {e}");
+            return 2;
+        }
+    };
+    let source = match yawc_dsl::source_from_bytes(&bytes) {
+        Ok(s) => s,
+        Err(d) => {
+            eprint!("{}", d.render(&name, &String::from_utf8_lossy(&bytes)));
+            return 1;
+        }
+    };
+    let formatted = match yawc_dsl::format(source) {
+        Ok(f) => f,
+        Err(d) => {
+            eprint!("{}", d.render(&name, source));
+            return 1;
+        }
+    };
+    if formatted == source {
+        return 0;
+    }
+    if check {
+        eprintln!("{name}: not in canonical layout (run `yawc fmt {name}`)");
+        return 1;
+    }
+    match std::fs::write(path, formatted) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: cannot write {name}: {e}");
+            2
+        }
+    }
 }
