@@ -1,1 +1,233 @@
 //! yawc code generator: checked strategy IR → formatted Rust source of a `no_std` controller crate.
+//!
+//! A strategy text (`.yaw`) describes a vehicle stability controller; this crate turns the
+//! checked IR of one into Rust that a firmware engineer can ship: `#![no_std]`,
+//! `#![forbid(unsafe_code)]`, no heap, no panicking path in `step`, every vehicle constant,
+//! universe, scaling and rule table baked in as a `const`, and only the work that can matter
+//! left to do at run time (see *What the generated code looks like*).
+//!
+//! There are three ways in:
+//!
+//! * **From a build script** (prost-build's pattern) with [`compile_strategies`]: your crate's
+//!   strategies are compiled into `OUT_DIR` on every build and included as modules;
+//! * **As a standalone crate** with `yawc build FILE --out DIR` (or [`crate_files`] +
+//!   [`write_files`]): a `Cargo.toml` and `src/lib.rs` ready for `cargo build`;
+//! * **As text** with [`generate`] (the crate root) or [`generate_module`] (a module body).
+//!
+//! # Tutorial: compiling strategies into your firmware crate
+//!
+//! Say your crate `ecu` keeps its strategies next to its manifest:
+//!
+//! ```text
+//! ecu/
+//! ├── Cargo.toml
+//! ├── build.rs
+//! ├── strategies/
+//! │   └── adaptive.yaw
+//! └── src/lib.rs
+//! ```
+//!
+//! **1. Dependencies.** The generated code calls the runtime's kernels, so `yawc-runtime` is a
+//! normal dependency (without its `std` feature on an ECU); `yawc-codegen` runs only in the
+//! build script:
+//!
+//! ```toml
+//! [dependencies]
+//! yawc-runtime = { version = "0.1", default-features = false }
+//!
+//! [build-dependencies]
+//! yawc-codegen = "0.1"
+//! ```
+//!
+//! **2. `build.rs`.** Hand the strategy files and `OUT_DIR` to [`compile_strategies`]. It
+//! checks each file (a strategy that does not check fails the build with the same rendered
+//! diagnostics `yawc check` prints), writes one module per strategy, an index, and tells cargo
+//! to rerun when a file changes:
+//!
+//! ```no_run
+//! // build.rs, the body of `fn main`:
+//! let out_dir = std::env::var("OUT_DIR").expect("cargo sets OUT_DIR");
+//! if let Err(e) = yawc_codegen::compile_strategies(&["strategies/adaptive.yaw"], &out_dir) {
+//!     eprintln!("{e}");
+//!     std::process::exit(1);
+//! }
+//! ```
+//!
+//! **3. Include the index.** `yawc_strategies.rs` declares one `pub mod` per strategy (named
+//! after the strategy, `speed-only` → `speed_only`) and a `STRATEGIES` list of
+//! `(name, source sha256)`:
+//!
+//! ```text
+//! #![no_std]
+//! include!(concat!(env!("OUT_DIR"), "/yawc_strategies.rs"));
+//! ```
+//!
+//! To pick single strategies instead, include a module file yourself:
+//!
+//! ```text
+//! pub mod adaptive {
+//!     include!(concat!(env!("OUT_DIR"), "/adaptive.rs"));
+//! }
+//! ```
+//!
+//! **4. Run it.** Each module has a `Controller` implementing `yawc_runtime::Controller`:
+//!
+//! ```text
+//! use yawc_runtime::{Controller as _, Sensors};
+//!
+//! let mut controller = adaptive::Controller::new();
+//! let command = controller.step(&Sensors::default(), 0.001);
+//! assert!(command.torque.iter().all(|t| t.is_finite()));
+//! ```
+//!
+//! Crates with `alloc` that want to pick a controller at run time by the hash of a strategy
+//! text (as `yawc sim --engine generated` does) can also write a registry with
+//! [`write_boxed_registry`]. The `yawc-strategies` crate of this repository is a complete
+//! example: its `build.rs` compiles every `strategies/*.yaw`, so every `cargo test` proves the
+//! generated controllers compile.
+//!
+//! # What the generated code looks like
+//!
+//! In a fixed order (so the same text always gives byte-identical output, header included):
+//! the `@generated` header with the source SHA-256; `STRATEGY_NAME` and `SOURCE_SHA256`; the
+//! vehicle constants (paper Table 3); the reference model's `BicycleParams`; the allocator's
+//! constants; one function per schedule, an unrolled comparison chain; one module per fuzzy
+//! system with its scalings, terms, precomputed output-term samples and its rule table laid out
+//! as the text writes it, so a changed cell is a one-line diff; the PID gains; and the
+//! `Controller`. Strategy descriptions become `#[doc]` attributes.
+//!
+//! The run-time work is specialised, not interpreted: for a fuzzy system whose terms form a
+//! chain (the `uniform` partition does) only the two terms per input that can be non-zero are
+//! evaluated and only their (at most four) rules fire; the centroid reads output memberships
+//! precomputed at generation time and sums only where a fired term is non-zero. Effectiveness
+//! matrix and bounds are unrolled per wheel with only the bounds the strategy enables.
+//!
+//! # Agreement with the interpreter
+//!
+//! The generated controller gives the *same bits* as `yawc_runtime::interp::Interpreter`
+//! for every input: it follows the interpreter's recipe (stage order, the safe-fallback rule,
+//! state committed only on a good step) and calls the same `no_std` kernels, and every
+//! specialisation skips only quantities that are exactly zero in the general evaluation (the
+//! argument is in the `fuzzy` module's docs). No kernel agrees only to a tolerance. The
+//! root package's `tests/codegen_differential.rs` checks it on every built-in scenario and on
+//! seeded random, NaN and infinite sensor sequences.
+//!
+//! # What is not supported
+//!
+//! The `clarabel` allocator needs `std` and heap allocation; a strategy using it gets
+//! [`Error::Unsupported`] (use `active_set` for generated controllers).
+
+mod allocator;
+mod compile;
+mod constants;
+mod crate_writer;
+mod emit;
+mod error;
+mod expr;
+mod format;
+mod fuzzy;
+mod namer;
+mod paths;
+mod pid;
+mod reference;
+mod schedule;
+mod step;
+mod write;
+
+pub use compile::{
+    check_file, compile_strategies, write_boxed_registry, CompiledStrategy, INDEX_FILE,
+};
+pub use crate_writer::{cargo_toml, crate_files, package_name, CrateOptions};
+pub use error::Error;
+pub use format::{is_generated, GENERATED_MARKER};
+pub use write::{write_files, write_if_changed, GeneratedFile, Written};
+
+use yawc_dsl::ir::Strategy;
+use yawc_dsl::Checked;
+
+/// The `src/lib.rs` of a standalone controller crate for a checked strategy: header, crate
+/// docs, `#![no_std]`, `#![forbid(unsafe_code)]`, then the items of [`generate_module`].
+pub fn generate(strategy: &Strategy, checked: &Checked) -> Result<String, Error> {
+    generate_lib_rs(strategy, checked.source_hash())
+}
+
+/// The body of a module for `include!` inside `mod name { … }` (no crate-level attributes).
+pub fn generate_module(strategy: &Strategy, checked: &Checked) -> Result<String, Error> {
+    generate_module_rs(strategy, checked.source_hash())
+}
+
+/// [`generate`] for an already-proven strategy and its hash (the proof is the caller's).
+fn generate_lib_rs(strategy: &Strategy, source_hash: &str) -> Result<String, Error> {
+    let tokens = emit::crate_root(strategy, source_hash)?;
+    format::rust_file(tokens, &strategy.name, source_hash)
+}
+
+fn generate_module_rs(strategy: &Strategy, source_hash: &str) -> Result<String, Error> {
+    let tokens = emit::items(strategy, source_hash)?;
+    format::rust_file(tokens, &strategy.name, source_hash)
+}
+
+#[cfg(test)]
+mod testing;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn generation_is_deterministic() {
+        let strategy = testing::paper_like();
+        let first = generate_lib_rs(&strategy, "0123").expect("generates");
+        let second = generate_lib_rs(&strategy.clone(), "0123").expect("generates");
+        assert_eq!(first, second);
+        if let Ok(path) = std::env::var("YAWC_DUMP") {
+            std::fs::write(path, &first).expect("dump written");
+        }
+    }
+
+    #[test]
+    fn generated_file_has_the_promised_shape() {
+        let text = generate_lib_rs(&testing::paper_like(), "0123").expect("generates");
+        assert!(is_generated(&text));
+        for needle in [
+            "#![no_std]",
+            "#![forbid(unsafe_code)]",
+            "pub const SOURCE_SHA256: &str = \"0123\";",
+            "pub const MASS: f64 = 1411.0;",
+            "impl yawc_runtime::Controller for Controller",
+            "pub mod correction",
+            "fn stability_terms(x: f64) -> (usize, [f64; 2])",
+            "const SAMPLE_X: [f64; 100]",
+        ] {
+            assert!(text.contains(needle), "missing {needle}");
+        }
+        for banned in [".unwrap()", ".expect(", "panic!", "unsafe ", "Vec<", "Box<"] {
+            assert!(!text.contains(banned), "generated code contains {banned}");
+        }
+    }
+
+    #[test]
+    fn the_text_layout_of_a_rule_table_survives() {
+        let text = generate_lib_rs(&testing::paper_like(), "0123").expect("generates");
+        // Row NB of the correction table as the hand-built IR writes it (rows μ, columns s).
+        assert!(
+            text.contains("[&PB, &PB, &PM, &PM, &PS, &Z, &Z],"),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn a_one_cell_change_is_a_one_line_diff() {
+        let mut strategy = testing::paper_like();
+        let before = generate_lib_rs(&strategy, "0123").expect("generates");
+        strategy.fuzzy[1].rules[24].consequent = 0;
+        let after = generate_lib_rs(&strategy, "0123").expect("generates");
+        let changed = before
+            .lines()
+            .zip(after.lines())
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(changed, 1);
+        assert_eq!(before.lines().count(), after.lines().count());
+    }
+}

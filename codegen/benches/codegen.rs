@@ -1,0 +1,2 @@
+//! Criterion benches of the code generator (filled in below).
+fn main() {}

@@ -1,0 +1,158 @@
+//! The whole generated file: constants, schedules, fuzzy systems, gains, controller — in one
+//! fixed order, so the same strategy always gives the same tokens.
+
+use proc_macro2::{Ident, TokenStream};
+use quote::quote;
+use yawc_dsl::ir::Strategy;
+
+use crate::constants::vehicle_constants;
+use crate::fuzzy::{centroid_support, fuzzy_module, Needs};
+use crate::namer::{Case, Namer};
+use crate::pid::gains_const;
+use crate::schedule::schedule_fn;
+use crate::Error;
+
+/// Names the generated file defines by hand at its root; the namer never hands them out.
+const ROOT_RESERVED: &[&str] = &[
+    "Controller",
+    "Sensors",
+    "Command",
+    "Sampled",
+    "centroid",
+    "math",
+    "BICYCLE",
+    "MOTOR",
+    "HALF_TRACK",
+    "TYRE_STIFFNESS",
+    "WEIGHTS",
+    "FRICTION_IN_COST",
+    "SPEED_GAINS",
+    "YAW_GAINS",
+    "STRATEGY_NAME",
+    "SOURCE_SHA256",
+    "MASS",
+    "YAW_INERTIA",
+    "CG_HEIGHT",
+    "CG_TO_FRONT",
+    "CG_TO_REAR",
+    "TRACK",
+    "WHEEL_RADIUS",
+    "CORNERING_STIFFNESS_FRONT",
+    "CORNERING_STIFFNESS_REAR",
+    "MOTOR_PEAK_TORQUE",
+    "MOTOR_PEAK_POWER",
+    "MOTOR_MAX_SPEED",
+    "desired",
+    "equal_split",
+    "sensors_finite",
+    "demand_residual",
+    "cost_weights",
+    "workload_weights",
+    "solve_active_set",
+    "friction_torque_limit",
+    "pid_output",
+    "tuned_gains",
+];
+
+/// The items of the generated controller (no crate-level attributes), usable both as a crate
+/// root and as the body of a `mod` that `include!`s it.
+pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Error> {
+    let mut root = Namer::new();
+    for name in ROOT_RESERVED {
+        root.reserve(name);
+    }
+    let name = &strategy.name;
+    let mut out = quote! {
+        #[allow(unused_imports)]
+        use yawc_runtime::allocation::{
+            cost_weights, demand_residual, equal_split, friction_torque_limit, solve_active_set, workload_weights,
+            ActiveSetState, MotorEnvelope, Problem, WheelInputs, Weights,
+        };
+        #[allow(unused_imports)]
+        use yawc_runtime::kernels::math;
+        #[allow(unused_imports)]
+        use yawc_runtime::kernels::pid::{pid_output, tuned_gains, DerivativeFilter, Integrator, Pid, PidGains};
+        use yawc_runtime::kernels::reference::{desired, BicycleParams};
+        use yawc_runtime::{Command, Sensors};
+
+        /// The strategy's name, as written after `strategy`.
+        pub const STRATEGY_NAME: &str = #name;
+        /// SHA-256 of the exact strategy text this file was generated from (hex).
+        pub const SOURCE_SHA256: &str = #source_hash;
+    };
+    out.extend(vehicle_constants(&strategy.vehicle));
+    out.extend(crate::reference::bicycle_const());
+    out.extend(crate::allocator::allocation_consts(
+        &strategy.allocation,
+        &strategy.vehicle,
+    ));
+
+    let schedule_names: Vec<Ident> = strategy
+        .schedules
+        .iter()
+        .map(|s| root.ident(&s.name, Case::Snake))
+        .collect();
+    for (schedule, ident) in strategy.schedules.iter().zip(&schedule_names) {
+        out.extend(schedule_fn(schedule, ident));
+    }
+
+    let mut needs = Needs::default();
+    let mut systems = Vec::with_capacity(strategy.fuzzy.len());
+    for system in &strategy.fuzzy {
+        let emitted = fuzzy_module(system, &mut root, &mut needs)?;
+        out.extend(emitted.tokens.clone());
+        systems.push(emitted);
+    }
+    if needs.centroid {
+        out.extend(centroid_support());
+    }
+
+    if let Some(speed) = &strategy.speed {
+        let ident = quote::format_ident!("SPEED_GAINS");
+        out.extend(gains_const(
+            speed,
+            &ident,
+            " Speed PID gains and limits (stage 3).",
+        ));
+    }
+    if let Some(yaw) = &strategy.yaw_moment {
+        let ident = quote::format_ident!("YAW_GAINS");
+        out.extend(gains_const(
+            &yaw.pid,
+            &ident,
+            " Base gains and limits of the yaw-moment fuzzy-PID (stage 4); the tuning systems add Δk.",
+        ));
+    }
+    out.extend(crate::step::controller(
+        strategy,
+        &systems,
+        &schedule_names,
+    )?);
+    Ok(out)
+}
+
+/// The crate root of a standalone controller crate: crate docs, `#![no_std]`,
+/// `#![forbid(unsafe_code)]`, then [`items`].
+pub fn crate_root(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Error> {
+    let items = items(strategy, source_hash)?;
+    let title = format!(
+        " Strategy `{}`, compiled by yawc into a `no_std` controller.",
+        strategy.name
+    );
+    let description = if strategy.description.is_empty() {
+        String::new()
+    } else {
+        format!(" {}", strategy.description)
+    };
+    let usage = " Use [`Controller::new`] and call `yawc_runtime::Controller::step` once per control period.";
+    Ok(quote! {
+        #![doc = #title]
+        #![doc = ""]
+        #![doc = #description]
+        #![doc = ""]
+        #![doc = #usage]
+        #![no_std]
+        #![forbid(unsafe_code)]
+        #items
+    })
+}

@@ -1,0 +1,785 @@
+//! Emission of fuzzy systems (paper Tables 1–2): one module per system with its terms, scaling
+//! and rule table as `const`, and an `infer` function specialised to the system's shape.
+//!
+//! # The specialised evaluation and why it is bit-identical to the kernel
+//!
+//! The runtime's general kernel (`yawc_runtime::kernels::fuzzy::evaluate`, which the interpreter
+//! calls) computes every term's membership, every rule's strength, every output term's
+//! activation, and a centroid over all `resolution` samples. When a system has the common shape —
+//! one or two inputs whose terms form a *chain* (see [`chain`]) and a rule table that fills the
+//! grid exactly once — the generated `infer` does only the work that can be non-zero:
+//!
+//! 1. each input is scaled by the kernel's `scale_input` (same constants);
+//! 2. a comparison chain against the term peaks picks the two adjacent terms that can be
+//!    non-zero at the input (every other term is *exactly* 0 there, by the chain conditions and
+//!    the kernel's membership formulas), and only those two are evaluated, by the kernel's
+//!    `MembershipFn::degree`;
+//! 3. only the (at most four) rules of those terms get a strength, by the kernel's `AndOp`;
+//! 4. the centroid uses output-term memberships precomputed at generation time *by the kernel's
+//!    own `degree` at the kernel's own sample points* `x_i = lo + (i + ½)·dx`, and sums only
+//!    over the samples where a fired term is non-zero.
+//!
+//! Each skipped quantity is exactly zero in the general evaluation, and adding or taking the
+//! maximum with an exact zero does not change a non-negative `f64` (a partial sum that starts at
+//! +0 can never become −0). Because min and product are monotone, the per-rule maximum equals
+//! the kernel's per-term activation maximum bit for bit. The differential tests in
+//! `tests/codegen_differential.rs` compare every system on dense grids and random inputs.
+//!
+//! Systems of any other shape get the general kernel with the system baked in as a `const`.
+
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::{format_ident, quote};
+use yawc_dsl::ir::{AndOp, Defuzzifier, FuzzySystem, Implication, Membership};
+use yawc_runtime::kernels::fuzzy::MembershipFn;
+
+use crate::constants::{float, float_array};
+use crate::namer::{Case, Namer};
+use crate::Error;
+
+/// The kernel's membership function for an IR term.
+pub fn kernel_membership(m: &Membership) -> MembershipFn {
+    match *m {
+        Membership::Triangle { a, b, c } => MembershipFn::Triangle { a, b, c },
+        Membership::Trapezoid { a, b, c, d } => MembershipFn::Trapezoid { a, b, c, d },
+        Membership::Gaussian { mean, sigma } => MembershipFn::Gaussian { mean, sigma },
+        Membership::ShoulderLeft { a, b } => MembershipFn::ShoulderLeft { a, b },
+        Membership::ShoulderRight { a, b } => MembershipFn::ShoulderRight { a, b },
+    }
+}
+
+/// A `MembershipFn` constant expression.
+fn membership_const(m: &Membership) -> TokenStream {
+    match *m {
+        Membership::Triangle { a, b, c } => {
+            let (a, b, c) = (float(a), float(b), float(c));
+            quote!(MembershipFn::Triangle { a: #a, b: #b, c: #c })
+        }
+        Membership::Trapezoid { a, b, c, d } => {
+            let (a, b, c, d) = (float(a), float(b), float(c), float(d));
+            quote!(MembershipFn::Trapezoid { a: #a, b: #b, c: #c, d: #d })
+        }
+        Membership::Gaussian { mean, sigma } => {
+            let (mean, sigma) = (float(mean), float(sigma));
+            quote!(MembershipFn::Gaussian { mean: #mean, sigma: #sigma })
+        }
+        Membership::ShoulderLeft { a, b } => {
+            let (a, b) = (float(a), float(b));
+            quote!(MembershipFn::ShoulderLeft { a: #a, b: #b })
+        }
+        Membership::ShoulderRight { a, b } => {
+            let (a, b) = (float(a), float(b));
+            quote!(MembershipFn::ShoulderRight { a: #a, b: #b })
+        }
+    }
+}
+
+/// The cell boundaries of a chain partition, or `None` when the terms are not a chain.
+///
+/// Terms `0..n` (n ≥ 2) form a chain when each has a peak `p_j` (triangle `b`, left shoulder
+/// `a`, right shoulder `b`), the peaks strictly increase, every triangle is non-degenerate
+/// (`a < b < c`) and every shoulder has `a < b`, a left shoulder comes only first and a right
+/// shoulder only last, and each term is zero beyond its neighbours' peaks: its left foot is at
+/// least `p_{j−1}` and its right foot at most `p_{j+1}`. Then on `[p_k, p_{k+1})` (the first
+/// cell extended to −∞, the last to +∞) only terms `k` and `k + 1` can be non-zero: a term
+/// further right has its left foot at or beyond `p_{k+1}`, where the kernel gives 0 for
+/// `x < a`; a term further left has its right foot at or before `p_k`, where the kernel gives
+/// 0 for `x ≥ c`. The returned boundaries are `p_1 … p_{n−2}`.
+pub fn chain(terms: &[Membership]) -> Option<Vec<f64>> {
+    let n = terms.len();
+    if n < 2 {
+        return None;
+    }
+    let mut peaks = Vec::with_capacity(n);
+    let mut feet = Vec::with_capacity(n);
+    for (j, term) in terms.iter().enumerate() {
+        let (left, peak, right) = match *term {
+            Membership::Triangle { a, b, c } if a < b && b < c => (a, b, c),
+            Membership::ShoulderLeft { a, b } if j == 0 && a < b => (f64::NEG_INFINITY, a, b),
+            Membership::ShoulderRight { a, b } if j == n - 1 && a < b => (a, b, f64::INFINITY),
+            _ => return None,
+        };
+        if !(left.is_finite() || j == 0) || !(right.is_finite() || j == n - 1) {
+            return None;
+        }
+        peaks.push(peak);
+        feet.push((left, right));
+    }
+    for j in 0..n {
+        if j + 1 < n && (peaks[j] >= peaks[j + 1] || feet[j].1 > peaks[j + 1]) {
+            return None;
+        }
+        if j > 0 && feet[j].0 < peaks[j - 1] {
+            return None;
+        }
+    }
+    Some(peaks[1..n - 1].to_vec())
+}
+
+/// How the IR rules sit in the input-term grid, when they fill it exactly once in row-major
+/// order (the order the text writes a table in).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Grid {
+    /// One input: rule `r` has term `r`.
+    Line,
+    /// Two inputs; `rows` is the input whose term selects the table row.
+    Table { rows: usize },
+}
+
+/// The grid layout of `system`'s rules, or `None` if they do not fill a grid in order.
+pub fn grid(system: &FuzzySystem) -> Option<Grid> {
+    let sizes: Vec<usize> = system.inputs.iter().map(|i| i.terms.len()).collect();
+    let outputs = system.output.terms.len();
+    if system.rules.iter().any(|r| r.consequent >= outputs) {
+        return None;
+    }
+    match sizes.as_slice() {
+        [n] => {
+            let fits = system.rules.len() == *n
+                && system
+                    .rules
+                    .iter()
+                    .enumerate()
+                    .all(|(r, rule)| rule.antecedent == [r]);
+            fits.then_some(Grid::Line)
+        }
+        [n0, n1] => {
+            if system.rules.len() != n0 * n1 {
+                return None;
+            }
+            let rows_first = system
+                .rules
+                .iter()
+                .enumerate()
+                .all(|(r, rule)| rule.antecedent == [r / n1, r % n1]);
+            let rows_second = system
+                .rules
+                .iter()
+                .enumerate()
+                .all(|(r, rule)| rule.antecedent == [r % n0, r / n0]);
+            if rows_first {
+                Some(Grid::Table { rows: 0 })
+            } else if rows_second {
+                Some(Grid::Table { rows: 1 })
+            } else {
+                None
+            }
+        }
+        _ => None,
+    }
+}
+
+/// The centroid sample points `x_i = lo + (i + ½)·dx` exactly as the kernel computes them.
+pub fn sample_points(universe: [f64; 2], resolution: u32) -> Vec<f64> {
+    let samples = if resolution == 0 { 1 } else { resolution };
+    let dx = (universe[1] - universe[0]) / f64::from(samples);
+    (0..samples)
+        .map(|i| universe[0] + (f64::from(i) + 0.5) * dx)
+        .collect()
+}
+
+/// What the crate root must provide for the emitted systems.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Needs {
+    /// The shared `Sampled` type and `centroid` function.
+    pub centroid: bool,
+}
+
+/// The emitted module of one fuzzy system, and the function to call it.
+pub struct Emitted {
+    pub module: Ident,
+    pub tokens: TokenStream,
+}
+
+fn and_const(op: AndOp) -> TokenStream {
+    match op {
+        AndOp::Min => quote!(AndOp::Min),
+        AndOp::Product => quote!(AndOp::Product),
+    }
+}
+
+fn implication_const(op: Implication) -> TokenStream {
+    match op {
+        Implication::Min => quote!(Implication::Min),
+        Implication::Product => quote!(Implication::Product),
+    }
+}
+
+fn description_doc(system: &FuzzySystem) -> TokenStream {
+    let mut lines = Vec::new();
+    if !system.description.is_empty() {
+        lines.push(system.description.clone());
+        lines.push(String::new());
+    }
+    let and = match system.and {
+        AndOp::Min => "min",
+        AndOp::Product => "product",
+    };
+    let implication = match system.implication {
+        Implication::Min => "min",
+        Implication::Product => "product",
+    };
+    let defuzzifier = match system.defuzzifier {
+        Defuzzifier::Centroid { resolution } => format!("centroid over {resolution} samples"),
+        Defuzzifier::WeightedAverage => "weighted average".to_owned(),
+    };
+    lines.push(format!(
+        "Fuzzy system `{}`: Mamdani, AND {and}, implication {implication}, aggregation max, {defuzzifier}.",
+        system.name
+    ));
+    let docs = lines.iter().map(|l| {
+        let l = if l.is_empty() {
+            String::new()
+        } else {
+            format!(" {l}")
+        };
+        quote!(#[doc = #l])
+    });
+    quote!(#(#docs)*)
+}
+
+/// One fuzzy system as a module named by `namer` at the crate root.
+pub fn fuzzy_module(
+    system: &FuzzySystem,
+    root: &mut Namer,
+    needs: &mut Needs,
+) -> Result<Emitted, Error> {
+    let module = root.ident(&system.name, Case::Snake);
+    let doc = description_doc(system);
+    let mut names = Namer::new();
+    for reserved in [
+        "infer",
+        "SYSTEM",
+        "AND",
+        "IMPLICATION",
+        "SAMPLE_X",
+        "RULES",
+        "OUTPUT",
+        "MembershipFn",
+        "Scaling",
+        "AndOp",
+        "Implication",
+        "FuzzySystem",
+        "Defuzzifier",
+    ] {
+        names.reserve(reserved);
+    }
+    let args: Vec<Ident> = system
+        .inputs
+        .iter()
+        .map(|i| names.ident(&i.name, Case::Snake))
+        .collect();
+    let chains: Option<Vec<Vec<f64>>> = system
+        .inputs
+        .iter()
+        .map(|i| chain(&i.terms.iter().map(|t| t.membership).collect::<Vec<_>>()))
+        .collect();
+    let body = match (grid(system), chains) {
+        (Some(layout), Some(chains)) => {
+            if matches!(system.defuzzifier, Defuzzifier::Centroid { .. }) {
+                needs.centroid = true;
+            }
+            specialised(system, layout, &chains, &args, &mut names)?
+        }
+        _ => general(system, &args, &mut names)?,
+    };
+    let tokens = quote! {
+        #doc
+        pub mod #module {
+            #[allow(unused_imports)]
+            use yawc_runtime::kernels::fuzzy::{affine, scale_input, AndOp, Implication, MembershipFn, Scaling};
+            #body
+        }
+    };
+    Ok(Emitted { module, tokens })
+}
+
+fn scaling_const(range: [f64; 2], universe: [f64; 2]) -> TokenStream {
+    let range = float_array(&range);
+    let universe = float_array(&universe);
+    quote!(Scaling { range: #range, universe: #universe })
+}
+
+/// Per input: its `Scaling`, its term constants, and the cell function picking two terms.
+struct InputItems {
+    items: TokenStream,
+    scaling: Ident,
+    cells: Ident,
+}
+
+fn input_items(
+    system: &FuzzySystem,
+    k: usize,
+    boundaries: &[f64],
+    names: &mut Namer,
+) -> InputItems {
+    let input = &system.inputs[k];
+    let scaling = names.ident(&input.name, Case::Screaming);
+    let scaling_value = scaling_const(input.range, input.universe);
+    let scaling_doc = format!(
+        " Input `{}`: physical range [{}, {}] mapped onto the universe [{}, {}] and clamped.",
+        input.name, input.range[0], input.range[1], input.universe[0], input.universe[1]
+    );
+    let mut items = quote! {
+        #[doc = #scaling_doc]
+        pub const #scaling: Scaling = #scaling_value;
+    };
+    let mut term_idents = Vec::new();
+    for term in &input.terms {
+        let ident = names.ident(&format!("{}_{}", input.name, term.name), Case::Screaming);
+        let value = membership_const(&term.membership);
+        let doc = format!(" Term `{}` of input `{}`.", term.name, input.name);
+        items.extend(quote! {
+            #[doc = #doc]
+            pub const #ident: MembershipFn = #value;
+        });
+        term_idents.push(ident);
+    }
+    let cells = names.ident(&format!("{}_terms", input.name), Case::Snake);
+    let n = term_idents.len();
+    // Cell k covers [p_k, p_{k+1}); the chain of `if`s tests the upper boundaries in order.
+    let mut arms = Vec::new();
+    for (cell, boundary) in boundaries.iter().enumerate() {
+        let (t0, t1) = (&term_idents[cell], &term_idents[cell + 1]);
+        let index = Literal::usize_unsuffixed(cell);
+        let boundary = float(*boundary);
+        arms.push(quote! {
+            if x < #boundary {
+                (#index, [#t0.degree(x), #t1.degree(x)])
+            }
+        });
+    }
+    let last = Literal::usize_unsuffixed(n - 2);
+    let (t0, t1) = (&term_idents[n - 2], &term_idents[n - 1]);
+    let last_arm = quote!({ (#last, [#t0.degree(x), #t1.degree(x)]) });
+    let chain_expr = if arms.is_empty() {
+        last_arm
+    } else {
+        quote!(#(#arms else)* #last_arm)
+    };
+    let cells_doc = format!(
+        " The index `k` of the first of the two adjacent terms of `{}` that can be non-zero at \
+         the scaled input `x`, and their memberships `[μ_k(x), μ_(k+1)(x)]`; every other term is \
+         exactly zero there (the terms form a chain split at their peaks).",
+        input.name
+    );
+    items.extend(quote! {
+        #[doc = #cells_doc]
+        fn #cells(x: f64) -> (usize, [f64; 2]) {
+            #chain_expr
+        }
+    });
+    InputItems {
+        items,
+        scaling,
+        cells,
+    }
+}
+
+/// Output constants for the centroid: the sample points and each term sampled on them.
+fn centroid_items(
+    system: &FuzzySystem,
+    resolution: u32,
+    names: &mut Namer,
+) -> (TokenStream, Vec<Ident>, usize) {
+    let output = &system.output;
+    let xs = sample_points(output.universe, resolution);
+    let n = xs.len();
+    let n_lit = Literal::usize_unsuffixed(n);
+    let xs_value = float_array(&xs);
+    let mut items = quote! {
+        /// Centroid sample points `x_i = lo + (i + ½)·dx` of the output universe (midpoint rule).
+        const SAMPLE_X: [f64; #n_lit] = #xs_value;
+    };
+    let mut idents = Vec::new();
+    for term in &output.terms {
+        let kernel = kernel_membership(&term.membership);
+        let degree: Vec<f64> = xs.iter().map(|&x| kernel.degree(x)).collect();
+        let first = degree.iter().position(|&d| d != 0.0).unwrap_or(n);
+        let end = degree
+            .iter()
+            .rposition(|&d| d != 0.0)
+            .map_or(first, |i| i + 1);
+        let ident = names.ident(&term.name, Case::Screaming);
+        let degree_value = float_array(&degree);
+        let (first, end) = (
+            Literal::usize_unsuffixed(first),
+            Literal::usize_unsuffixed(end),
+        );
+        let membership = membership_const(&term.membership);
+        let doc = format!(
+            " Output term `{}` of `{}` ({}), sampled at `SAMPLE_X`.",
+            term.name,
+            output.name,
+            quote!(#membership).to_string().replace(" :: ", "::")
+        );
+        items.extend(quote! {
+            #[doc = #doc]
+            const #ident: super::Sampled<#n_lit> = super::Sampled {
+                degree: #degree_value,
+                first: #first,
+                end: #end,
+            };
+        });
+        idents.push(ident);
+    }
+    (items, idents, n)
+}
+
+/// Output constants for the weighted average: each term's centre.
+fn centre_items(system: &FuzzySystem, names: &mut Namer) -> (TokenStream, Vec<Ident>) {
+    let mut items = TokenStream::new();
+    let mut idents = Vec::new();
+    for term in &system.output.terms {
+        let ident = names.ident(&term.name, Case::Screaming);
+        let centre = float(kernel_membership(&term.membership).centre());
+        let doc = format!(
+            " Centre of output term `{}` of `{}` (the weighted average's c_r).",
+            term.name, system.output.name
+        );
+        items.extend(quote! {
+            #[doc = #doc]
+            const #ident: f64 = #centre;
+        });
+        idents.push(ident);
+    }
+    (items, idents)
+}
+
+/// The specialised module body (see the module docs).
+fn specialised(
+    system: &FuzzySystem,
+    layout: Grid,
+    chains: &[Vec<f64>],
+    args: &[Ident],
+    names: &mut Namer,
+) -> Result<TokenStream, Error> {
+    let inputs: Vec<InputItems> = (0..system.inputs.len())
+        .map(|k| input_items(system, k, &chains[k], names))
+        .collect();
+    let output = &system.output;
+    let output_scaling = scaling_const(output.range, output.universe);
+    let output_doc = format!(
+        " Output `{}`: universe [{}, {}] mapped onto the physical range [{}, {}].",
+        output.name, output.universe[0], output.universe[1], output.range[0], output.range[1]
+    );
+    let and = and_const(system.and);
+    let implication = implication_const(system.implication);
+    let mut items = TokenStream::new();
+    for input in &inputs {
+        items.extend(input.items.clone());
+    }
+    items.extend(quote! {
+        #[doc = #output_doc]
+        pub const OUTPUT: Scaling = #output_scaling;
+        /// Rule strength: AND of the antecedent memberships.
+        const AND: AndOp = #and;
+    });
+    let centroid = match system.defuzzifier {
+        Defuzzifier::Centroid { resolution } => Some(resolution),
+        Defuzzifier::WeightedAverage => None,
+    };
+    let (cell_type, term_idents, by_reference) = match centroid {
+        Some(resolution) => {
+            let (tokens, idents, n) = centroid_items(system, resolution, names);
+            let n = Literal::usize_unsuffixed(n);
+            items.extend(tokens);
+            items.extend(quote! {
+                /// Implication: how a rule's strength shapes its consequent term.
+                const IMPLICATION: Implication = #implication;
+            });
+            (quote!(&super::Sampled<#n>), idents, true)
+        }
+        None => {
+            let (tokens, idents) = centre_items(system, names);
+            items.extend(tokens);
+            (quote!(f64), idents, false)
+        }
+    };
+    let cell_item = |t: &Ident| {
+        if by_reference {
+            quote!(&#t)
+        } else {
+            quote!(#t)
+        }
+    };
+    // The table in the text's layout: `RULES[row term][column term]`.
+    let consequent = |rule: usize| &term_idents[system.rules[rule].consequent];
+    let (table_type, table_value, table_doc) = match layout {
+        Grid::Line => {
+            let n = Literal::usize_unsuffixed(system.rules.len());
+            let cells = (0..system.rules.len()).map(|r| cell_item(consequent(r)));
+            (
+                quote!([#cell_type; #n]),
+                quote!([#(#cells),*]),
+                format!(
+                    " The rule table: the consequent for each term of `{}`.",
+                    system.inputs[0].name
+                ),
+            )
+        }
+        Grid::Table { rows } => {
+            let columns = 1 - rows;
+            let (n_rows, n_cols) = (
+                system.inputs[rows].terms.len(),
+                system.inputs[columns].terms.len(),
+            );
+            let rows_tokens = (0..n_rows).map(|i| {
+                let cells = (0..n_cols).map(|j| cell_item(consequent(i * n_cols + j)));
+                quote!([#(#cells),*])
+            });
+            let (nr, nc) = (
+                Literal::usize_unsuffixed(n_rows),
+                Literal::usize_unsuffixed(n_cols),
+            );
+            let doc = format!(
+                " The rule table as written (Tables 1–2 layout): rows are the terms of `{}`, columns the terms of `{}`, cells the consequent term of `{}`.",
+                system.inputs[rows].name, system.inputs[columns].name, output.name
+            );
+            (
+                quote!([[#cell_type; #nc]; #nr]),
+                quote!([#(#rows_tokens),*]),
+                doc,
+            )
+        }
+    };
+    items.extend(quote! {
+        #[doc = #table_doc]
+        const RULES: #table_type = #table_value;
+    });
+
+    // The body of `infer`.
+    let nan_checks = args.iter().map(|a| quote!(#a.is_nan()));
+    let mut body = quote! {
+        if #(#nan_checks)||* {
+            return f64::NAN;
+        }
+    };
+    let cell_locals: Vec<(Ident, Ident)> = (0..args.len())
+        .map(|k| (format_ident!("k{}", k), format_ident!("mu{}", k)))
+        .collect();
+    for (k, input) in inputs.iter().enumerate() {
+        let (index, degrees) = &cell_locals[k];
+        let (arg, scaling, cells) = (&args[k], &input.scaling, &input.cells);
+        body.extend(quote! {
+            let (#index, #degrees) = #cells(scale_input(#arg, &#scaling));
+        });
+    }
+    // The fired rules, in rule order (row-major in the table), with their strengths.
+    let mut fired = Vec::new();
+    match layout {
+        Grid::Line => {
+            let (k0, m0) = &cell_locals[0];
+            for a in 0..2usize {
+                let a_lit = Literal::usize_unsuffixed(a);
+                let index = if a == 0 { quote!(#k0) } else { quote!(#k0 + 1) };
+                fired.push((quote!(#m0[#a_lit]), quote!(RULES.get(#index))));
+            }
+        }
+        Grid::Table { rows } => {
+            let columns = 1 - rows;
+            let (kr, _) = &cell_locals[rows];
+            let (kc, _) = &cell_locals[columns];
+            let (m0, m1) = (&cell_locals[0].1, &cell_locals[1].1);
+            for r in 0..2usize {
+                for c in 0..2usize {
+                    let row = if r == 0 { quote!(#kr) } else { quote!(#kr + 1) };
+                    let column = if c == 0 { quote!(#kc) } else { quote!(#kc + 1) };
+                    // Strength folds the inputs in input order: AND(μ_input0, μ_input1).
+                    let (t0, t1) = if rows == 0 { (r, c) } else { (c, r) };
+                    let (t0, t1) = (Literal::usize_unsuffixed(t0), Literal::usize_unsuffixed(t1));
+                    fired.push((
+                        quote!(AND.apply(#m0[#t0], #m1[#t1])),
+                        quote!(RULES.get(#row).and_then(|row| row.get(#column))),
+                    ));
+                }
+            }
+        }
+    }
+    let universe_range = quote!(OUTPUT.universe, OUTPUT.range);
+    match centroid {
+        Some(_) => {
+            let entries = fired
+                .iter()
+                .map(|(strength, lookup)| quote!((#strength, #lookup.copied())));
+            let count = Literal::usize_unsuffixed(fired.len());
+            body.extend(quote! {
+                let fired: [(f64, Option<#cell_type>); #count] = [#(#entries),*];
+                let crisp = super::centroid(&SAMPLE_X, &fired, IMPLICATION, OUTPUT.universe);
+                affine(crisp, #universe_range)
+            });
+        }
+        None => {
+            let mut sums = TokenStream::new();
+            for (strength, lookup) in &fired {
+                sums.extend(quote! {
+                    let strength = #strength;
+                    if let Some(&centre) = #lookup {
+                        weighted_sum += strength * centre;
+                        weight_total += strength;
+                    }
+                });
+            }
+            body.extend(quote! {
+                let mut weighted_sum = 0.0;
+                let mut weight_total = 0.0;
+                #sums
+                let crisp = if weight_total > 0.0 {
+                    weighted_sum / weight_total
+                } else {
+                    0.5 * (OUTPUT.universe[0] + OUTPUT.universe[1])
+                };
+                affine(crisp, #universe_range)
+            });
+        }
+    }
+    let infer_doc = format!(
+        " Evaluates `{}` on physical inputs; NaN if any input is NaN (the caller's fallback \
+         catches it). Only the terms and rules that can be non-zero are evaluated.",
+        system.name
+    );
+    Ok(quote! {
+        #items
+        #[doc = #infer_doc]
+        pub fn infer(#(#args: f64),*) -> f64 {
+            #body
+        }
+    })
+}
+
+/// The general module body: the system as a kernel `FuzzySystem` constant.
+fn general(system: &FuzzySystem, args: &[Ident], names: &mut Namer) -> Result<TokenStream, Error> {
+    let too_big = |what: &str| Error::Emit {
+        strategy: system.name.clone(),
+        message: format!(
+            "fuzzy system `{}` has more {what} than the kernel's u16 indices hold",
+            system.name
+        ),
+    };
+    let scalings = system
+        .inputs
+        .iter()
+        .map(|i| scaling_const(i.range, i.universe));
+    let mut offsets = Vec::new();
+    let mut input_terms = Vec::new();
+    for input in &system.inputs {
+        offsets.push(input_terms.len());
+        input_terms.extend(input.terms.iter().map(|t| membership_const(&t.membership)));
+    }
+    let output_terms: Vec<TokenStream> = system
+        .output
+        .terms
+        .iter()
+        .map(|t| membership_const(&t.membership))
+        .collect();
+    let mut antecedents = Vec::new();
+    let mut consequents = Vec::new();
+    for rule in &system.rules {
+        for (k, &term) in rule.antecedent.iter().enumerate() {
+            let index = u16::try_from(offsets.get(k).copied().unwrap_or(0) + term)
+                .map_err(|_| too_big("terms"))?;
+            antecedents.push(Literal::u16_unsuffixed(index));
+        }
+        let consequent = u16::try_from(rule.consequent).map_err(|_| too_big("output terms"))?;
+        consequents.push(Literal::u16_unsuffixed(consequent));
+    }
+    let n_inputs = Literal::usize_unsuffixed(system.inputs.len());
+    let n_terms = Literal::usize_unsuffixed(input_terms.len());
+    let n_out = Literal::usize_unsuffixed(output_terms.len());
+    let n_ante = Literal::usize_unsuffixed(antecedents.len());
+    let n_rules = Literal::usize_unsuffixed(consequents.len());
+    let output = scaling_const(system.output.range, system.output.universe);
+    let and = and_const(system.and);
+    let implication = implication_const(system.implication);
+    let defuzzifier = match system.defuzzifier {
+        Defuzzifier::Centroid { resolution } => {
+            let resolution = Literal::u32_unsuffixed(resolution);
+            quote!(yawc_runtime::kernels::fuzzy::Defuzzifier::Centroid { resolution: #resolution })
+        }
+        Defuzzifier::WeightedAverage => {
+            quote!(yawc_runtime::kernels::fuzzy::Defuzzifier::WeightedAverage)
+        }
+    };
+    names.reserve("INPUTS");
+    Ok(quote! {
+        const INPUTS: [Scaling; #n_inputs] = [#(#scalings),*];
+        const INPUT_TERMS: [MembershipFn; #n_terms] = [#(#input_terms),*];
+        const OUTPUT_TERMS: [MembershipFn; #n_out] = [#(#output_terms),*];
+        /// Rule antecedents, row-major: one index into `INPUT_TERMS` per input.
+        const ANTECEDENTS: [u16; #n_ante] = [#(#antecedents),*];
+        /// Rule consequents: one index into `OUTPUT_TERMS` per rule.
+        const CONSEQUENTS: [u16; #n_rules] = [#(#consequents),*];
+        /// The whole system for the runtime's general inference kernel.
+        pub const SYSTEM: yawc_runtime::kernels::fuzzy::FuzzySystem<'static> =
+            yawc_runtime::kernels::fuzzy::FuzzySystem {
+                inputs: &INPUTS,
+                input_terms: &INPUT_TERMS,
+                output: #output,
+                output_terms: &OUTPUT_TERMS,
+                antecedents: &ANTECEDENTS,
+                consequents: &CONSEQUENTS,
+                and: #and,
+                implication: #implication,
+                defuzzifier: #defuzzifier,
+            };
+        /// Evaluates the system with the general kernel; NaN if any input is NaN.
+        pub fn infer(#(#args: f64),*) -> f64 {
+            let mut activation = [0.0; #n_out];
+            yawc_runtime::kernels::fuzzy::evaluate(&SYSTEM, &[#(#args),*], &mut activation)
+        }
+    })
+}
+
+/// The crate-root items shared by every specialised centroid system.
+pub fn centroid_support() -> TokenStream {
+    quote! {
+        /// One output term sampled at its system's centroid points; zero outside
+        /// `degree[first..end]`.
+        struct Sampled<const N: usize> {
+            degree: [f64; N],
+            first: usize,
+            end: usize,
+        }
+
+        /// Midpoint-rule centroid (fuzzylite's) of the aggregated output set of the fired
+        /// rules, over the samples where a fired rule's term is non-zero; the centre of the
+        /// universe when nothing fired. Equal bit for bit to the runtime kernel's centroid over
+        /// every rule and every sample (see the `fuzzy` emitter's docs).
+        fn centroid<const N: usize, const R: usize>(
+            sample_x: &[f64; N],
+            fired: &[(f64, Option<&Sampled<N>>); R],
+            implication: yawc_runtime::kernels::fuzzy::Implication,
+            universe: [f64; 2],
+        ) -> f64 {
+            let mut first = N;
+            let mut end = 0;
+            for (strength, term) in fired {
+                if let (true, Some(term)) = (*strength > 0.0, term) {
+                    first = first.min(term.first);
+                    end = end.max(term.end);
+                }
+            }
+            let mut moment = 0.0;
+            let mut area = 0.0;
+            for (i, x) in sample_x.iter().enumerate().take(end).skip(first) {
+                let mut membership = 0.0;
+                for (strength, term) in fired {
+                    if let (true, Some(term)) = (*strength > 0.0, term) {
+                        if let Some(&degree) = term.degree.get(i) {
+                            let shaped = implication.apply(*strength, degree);
+                            if shaped > membership {
+                                membership = shaped;
+                            }
+                        }
+                    }
+                }
+                moment += x * membership;
+                area += membership;
+            }
+            if area > 0.0 {
+                moment / area
+            } else {
+                0.5 * (universe[0] + universe[1])
+            }
+        }
+    }
+}

@@ -1,0 +1,74 @@
+//! Emission of piecewise-linear schedules (B1(μ), ξ(μ), W_v(μ)) as unrolled comparison chains.
+
+use proc_macro2::{Ident, Literal, TokenStream};
+use quote::quote;
+use yawc_dsl::ir::Schedule;
+
+use crate::constants::float;
+
+/// A function `fn name(x: f64) -> [f64; width]` equal bit for bit to the runtime's
+/// `kernels::schedule::Schedule::eval` for every component: NaN for NaN, the end values
+/// outside the breakpoints, and on segment `[x0, x1]` (the first from the left holding `x`)
+/// `v0 + (v1 − v0) · ((x − x0) / (x1 − x0))` with the two differences folded into constants
+/// (the same IEEE subtraction, done once at generation time).
+pub fn schedule_fn(schedule: &Schedule, name: &Ident) -> TokenStream {
+    let width = schedule.values.first().map_or(0, Vec::len);
+    let width_lit = Literal::usize_unsuffixed(width);
+    let doc = if schedule.description.is_empty() {
+        format!(
+            " Schedule `{}`: piecewise linear, clamped at the end breakpoints.",
+            schedule.name
+        )
+    } else {
+        format!(
+            " Schedule `{}`: {} (piecewise linear, clamped at the end breakpoints).",
+            schedule.name, schedule.description
+        )
+    };
+    let value = |i: usize| {
+        let row = schedule.values.get(i);
+        let items =
+            (0..width).map(|c| float(row.and_then(|r| r.get(c)).copied().unwrap_or(f64::NAN)));
+        quote!([#(#items),*])
+    };
+    let n = schedule.breakpoints.len();
+    if n == 0 || width == 0 {
+        return quote! {
+            #[doc = #doc]
+            pub fn #name(_x: f64) -> [f64; #width_lit] {
+                [f64::NAN; #width_lit]
+            }
+        };
+    }
+    let first_x = float(schedule.breakpoints[0]);
+    let first_v = value(0);
+    let mut arms = vec![quote!(if x <= #first_x { #first_v })];
+    for i in 1..n {
+        let (x0, x1) = (schedule.breakpoints[i - 1], schedule.breakpoints[i]);
+        let span = float(x1 - x0);
+        let (x0_lit, x1_lit) = (float(x0), float(x1));
+        let components = (0..width).map(|c| {
+            let v0 = schedule.values[i - 1].get(c).copied().unwrap_or(f64::NAN);
+            let v1 = schedule.values[i].get(c).copied().unwrap_or(f64::NAN);
+            let (v0_lit, rise) = (float(v0), float(v1 - v0));
+            quote!(#v0_lit + #rise * t)
+        });
+        arms.push(quote! {
+            if x <= #x1_lit {
+                let t = (x - #x0_lit) / #span;
+                [#(#components),*]
+            }
+        });
+    }
+    let last = value(n - 1);
+    quote! {
+        #[doc = #doc]
+        pub fn #name(x: f64) -> [f64; #width_lit] {
+            if x.is_nan() {
+                [f64::NAN; #width_lit]
+            } else #(#arms else)* {
+                #last
+            }
+        }
+    }
+}

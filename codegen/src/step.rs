@@ -1,0 +1,281 @@
+//! Emission of the controller: its state, `new`/`reset`, and the `step` function running the
+//! five stages of `ir.rs` in the interpreter's order, with the safe fallback.
+
+use std::collections::BTreeMap;
+
+use proc_macro2::{Ident, TokenStream};
+use quote::{format_ident, quote};
+use yawc_dsl::ir::{Allocation, Signal, Solver, Strategy};
+
+use crate::allocator::allocation_stage;
+use crate::expr::{expr, Env};
+use crate::fuzzy::Emitted;
+use crate::Error;
+
+/// The local variable holding each intermediate signal inside `step`.
+pub fn intermediate_locals() -> BTreeMap<Signal, Ident> {
+    Signal::ALL
+        .iter()
+        .filter(|s| crate::expr::sensor_field(**s).is_none())
+        .map(|s| {
+            let name = match s {
+                Signal::Correction => "correction".to_owned(),
+                other => other.name().to_owned(),
+            };
+            (*s, format_ident!("{}", name))
+        })
+        .collect()
+}
+
+/// A call of fuzzy system `index` on its input expressions.
+fn fuzzy_call(
+    strategy: &Strategy,
+    systems: &[Emitted],
+    index: usize,
+    env: &Env<'_>,
+) -> Result<TokenStream, Error> {
+    let (system, emitted) = match (strategy.fuzzy.get(index), systems.get(index)) {
+        (Some(s), Some(e)) => (s, e),
+        _ => {
+            return Err(Error::Emit {
+                strategy: strategy.name.clone(),
+                message: format!("fuzzy system index {index} out of range"),
+            })
+        }
+    };
+    let module = &emitted.module;
+    let args = system.inputs.iter().map(|i| expr(&i.expr, env));
+    Ok(quote!(#module::infer(#(#args),*)))
+}
+
+/// `fn sensors_finite`: every sensor finite (the first condition of a good step).
+fn sensors_finite_fn() -> TokenStream {
+    quote! {
+        /// Whether every sensor value is finite.
+        fn sensors_finite(s: &Sensors) -> bool {
+            let scalars = [s.vx, s.vy, s.yaw_rate, s.beta, s.beta_dot, s.ax, s.ay, s.delta_f, s.vx_des];
+            scalars.iter().all(|x| x.is_finite())
+                && [s.fz, s.mu, s.omega, s.alpha]
+                    .iter()
+                    .all(|w| w.iter().all(|x| x.is_finite()))
+        }
+    }
+}
+
+/// The controller struct, its constructor and the `Controller` impl.
+///
+/// `step` follows `yawc_runtime::interp` (its module docs are the recipe): it works on a copy
+/// `next` of the state, computes the stages in order, decides whether the step is *good*
+/// (finite positive `dt`, finite sensors and intermediates, a well-formed allocation with
+/// finite torques), and only then commits `next`; otherwise it returns the safe fallback.
+pub fn controller(
+    strategy: &Strategy,
+    systems: &[Emitted],
+    schedules: &[Ident],
+) -> Result<TokenStream, Error> {
+    let locals = intermediate_locals();
+    let env = Env {
+        intermediates: &locals,
+        schedules,
+    };
+    let mut fields = TokenStream::new();
+    let mut init = TokenStream::new();
+    // Intermediates whose finiteness decides a good step, besides the sensors.
+    let mut checked: Vec<Ident> = ["mu", "yaw_rate_des", "sideslip_des", "fx_des"]
+        .iter()
+        .map(|n| format_ident!("{}", n))
+        .collect();
+
+    let road_mu = expr(&strategy.road_mu, &env);
+    let mut body = quote! {
+        let mut next = *self;
+        let inputs_finite = dt.is_finite() && dt > 0.0 && sensors_finite(sensors);
+        let mu = #road_mu;
+    };
+    body.extend(crate::reference::reference_stage(&strategy.reference, &env));
+    match &strategy.speed {
+        Some(pid) => {
+            let error = expr(&pid.error, &env);
+            fields.extend(quote! {
+                /// Speed PID state (stage 3).
+                speed: Pid,
+            });
+            init.extend(quote!(speed: Pid::new(),));
+            body.extend(quote! {
+                let fx_des = next.speed.step(&SPEED_GAINS, #error, dt);
+            });
+        }
+        None => body.extend(quote! {
+            let fx_des = 0.0;
+        }),
+    }
+    match &strategy.yaw_moment {
+        Some(yaw) => {
+            let correction = match yaw.correction {
+                Some(index) => fuzzy_call(strategy, systems, index, &env)?,
+                None => quote!(1.0),
+            };
+            let error = expr(&yaw.pid.error, &env);
+            let delta = |index: Option<usize>| -> Result<TokenStream, Error> {
+                match index {
+                    Some(i) => fuzzy_call(strategy, systems, i, &env),
+                    None => Ok(quote!(0.0)),
+                }
+            };
+            let (dkp, dki, dkd) = (
+                delta(yaw.delta_kp)?,
+                delta(yaw.delta_ki)?,
+                delta(yaw.delta_kd)?,
+            );
+            fields.extend(quote! {
+                /// Filtered rate of the yaw-rate error (stage 4).
+                yaw_error_filter: DerivativeFilter,
+                /// Integral of the yaw-rate error, clamped (stage 4).
+                yaw_integrator: Integrator,
+            });
+            init.extend(quote! {
+                yaw_error_filter: DerivativeFilter::new(),
+                yaw_integrator: Integrator::new(),
+            });
+            body.extend(quote! {
+                let correction = #correction;
+                let yaw_rate_nominal = correction * sensors.yaw_rate;
+                let yaw_error = #error;
+                let yaw_error_rate = next.yaw_error_filter.update(yaw_error, dt, YAW_GAINS.derivative_filter);
+                let delta_kp = #dkp;
+                let delta_ki = #dki;
+                let delta_kd = #dkd;
+                let (kp, ki, kd) = tuned_gains(&YAW_GAINS, delta_kp, delta_ki, delta_kd);
+                let integral = next.yaw_integrator.update(yaw_error, dt, YAW_GAINS.integrator_limit);
+                let mz_des = pid_output(kp, ki, kd, yaw_error, integral, yaw_error_rate, YAW_GAINS.output_limit);
+            });
+            checked.extend(
+                [
+                    "correction",
+                    "yaw_rate_nominal",
+                    "yaw_error",
+                    "yaw_error_rate",
+                    "mz_des",
+                ]
+                .iter()
+                .map(|n| format_ident!("{}", n)),
+            );
+        }
+        None => body.extend(quote! {
+            let correction = 1.0;
+            let mz_des = 0.0;
+        }),
+    }
+    let uses_previous_torque = match &strategy.allocation {
+        Allocation::Equal => false,
+        Allocation::Optimal(optimal) => {
+            if let Solver::Clarabel { .. } = optimal.solver {
+                return Err(Error::Unsupported {
+                    strategy: strategy.name.clone(),
+                    what: "the clarabel allocator needs std; generated no_std controllers use `active_set`".to_owned(),
+                });
+            }
+            fields.extend(quote! {
+                /// Active-set warm start: the previous solution and its active bounds (stage 5).
+                allocator: ActiveSetState,
+                /// The torques of the last good step (eqs 12–13 read them).
+                previous_torque: [f64; 4],
+            });
+            init.extend(quote! {
+                allocator: ActiveSetState::new(),
+                previous_torque: [0.0; 4],
+            });
+            true
+        }
+    };
+    let allocation = allocation_stage(&strategy.allocation, &env);
+    let commit_torque = if uses_previous_torque {
+        quote!(next.previous_torque = torque;)
+    } else {
+        TokenStream::new()
+    };
+    body.extend(quote! {
+        let good = inputs_finite #(&& #checked.is_finite())*;
+        let allocation = if good { #allocation } else { None };
+        match allocation {
+            Some((torque, allocation_residual)) => {
+                #commit_torque
+                *self = next;
+                Command {
+                    torque,
+                    mu,
+                    yaw_rate_des,
+                    sideslip_des,
+                    correction,
+                    fx_des,
+                    mz_des,
+                    allocation_residual,
+                    fallback: false,
+                }
+            }
+            None => Command {
+                torque: equal_split(fx_des, &MOTOR, &sensors.omega, WHEEL_RADIUS),
+                mu,
+                yaw_rate_des,
+                sideslip_des,
+                correction,
+                fx_des,
+                mz_des: 0.0,
+                allocation_residual: 0.0,
+                fallback: true,
+            },
+        }
+    });
+    let sensors_finite = sensors_finite_fn();
+    let doc = format!(
+        " The `{}` controller: {}",
+        strategy.name,
+        if strategy.description.is_empty() {
+            "generated by yawc."
+        } else {
+            &strategy.description
+        }
+    );
+    let allow_unused_mut = fields.is_empty();
+    let step_attrs = if allow_unused_mut {
+        quote!(#[allow(unused_mut, unused_variables)])
+    } else {
+        TokenStream::new()
+    };
+    Ok(quote! {
+        #sensors_finite
+
+        #[doc = #doc]
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Controller {
+            #fields
+        }
+
+        impl Controller {
+            /// A controller with every state at rest (integrators and filters empty, no
+            /// previous torques).
+            pub const fn new() -> Self {
+                Controller { #init }
+            }
+        }
+
+        impl Default for Controller {
+            fn default() -> Self {
+                Self::new()
+            }
+        }
+
+        impl yawc_runtime::Controller for Controller {
+            fn reset(&mut self) {
+                *self = Self::new();
+            }
+
+            /// One control period (stages 1–5 of the strategy); never panics, never allocates,
+            /// and returns finite torques within the motor envelope on the fallback path.
+            #step_attrs
+            fn step(&mut self, sensors: &Sensors, dt: f64) -> Command {
+                #body
+            }
+        }
+    })
+}
