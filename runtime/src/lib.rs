@@ -80,4 +80,6 @@ pub mod kernels;
 #[cfg(feature = "std")]
 pub mod interp;
 #[cfg(feature = "std")]
+pub mod report;
+#[cfg(feature = "std")]
 pub mod sim;

@@ -4,6 +4,7 @@ pub mod build;
 pub mod check;
 pub mod eval;
 pub mod fmt;
+pub mod load;
 pub mod report;
 pub mod scenarios;
 pub mod sim;

@@ -1,18 +1,98 @@
 //! `yawc report [--out DIR] [FILE...]`: the paper's comparison as a Markdown report with plots.
+//!
+//! Without files it reports on `strategies/{speed-only,ordinary,adaptive}.yaw` and the ablation
+//! variants in `strategies/ablation/` of this checkout.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+use yawc_runtime::report::{self, Entry, ReportInput};
+
+use super::load;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Strategy files (default: the three strategies in strategies/).
+    /// Strategy files (default: the three strategies in strategies/ and strategies/ablation/).
     pub files: Vec<PathBuf>,
     /// Output directory.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
 }
 
-pub fn run(_args: Args) -> ExitCode {
-    eprintln!("error: `yawc report` is not built yet");
-    ExitCode::from(1)
+/// The checkout's `strategies/` directory (the CLI package lives at the workspace root).
+fn strategies_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("strategies")
+}
+
+fn entry(path: &Path) -> Result<Entry, load::LoadError> {
+    let strategy = load::strategy(path)?;
+    Ok(Entry {
+        label: strategy.name.clone(),
+        source: path.to_path_buf(),
+        strategy,
+    })
+}
+
+/// The `.yaw` files of `dir`, sorted by name; none if the directory does not exist.
+fn yaw_files(dir: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "yaw"))
+                .collect()
+        })
+        .unwrap_or_default();
+    files.sort();
+    files
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let (files, ablation_files) = if args.files.is_empty() {
+        let dir = strategies_dir();
+        let main = ["speed-only", "ordinary", "adaptive"]
+            .iter()
+            .map(|n| dir.join(format!("{n}.yaw")))
+            .collect();
+        (main, yaw_files(&dir.join("ablation")))
+    } else {
+        (args.files.clone(), Vec::new())
+    };
+    let mut failed = false;
+    let mut load_all = |paths: &[PathBuf]| -> Vec<Entry> {
+        paths
+            .iter()
+            .filter_map(|p| entry(p).map_err(|_| failed = true).ok())
+            .collect()
+    };
+    let strategies = load_all(&files);
+    let ablations = load_all(&ablation_files);
+    if failed {
+        return ExitCode::from(1);
+    }
+    let input = ReportInput {
+        strategies,
+        ablations,
+    };
+    let progress = |line: &str| eprintln!("{line}");
+    match report::write_report(&input, &args.out, &progress) {
+        Ok(summary) => {
+            let held = summary.checks.iter().filter(|c| c.holds).count();
+            println!(
+                "wrote {} ({} runs, {} plots); {held} of {} expected orderings hold",
+                summary.markdown.display(),
+                summary.runs,
+                summary.plots.len(),
+                summary.checks.len()
+            );
+            for c in summary.checks.iter().filter(|c| !c.holds) {
+                println!("  does not hold: {}", c.description);
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
 }

@@ -1,0 +1,694 @@
+//! The paper's comparison as a Markdown report: every strategy on every scenario, ablation, sensitivity.
+//!
+//! [`write_report`] runs each strategy (through the [`Interpreter`]) on the paper's manoeuvres and
+//! writes `report.md`, `report.json` and the SVG plots of the paper's Figs 5 and 7 into one
+//! directory. Every number in the report is measured in that run; the text around the tables
+//! states which strategy is better only by comparing those numbers.
+//!
+//! Strategies are graded against two references computed from the plant's own parameters (see
+//! [`crate::sim::metrics`]): the paper's μ-limited 2-DOF values (eqs 4–6 with the true μ) and the
+//! driver's intent (the unlimited 2-DOF values). A strategy that uses the μ-limited reference
+//! internally (the adaptive one) is favoured by the first, so both are always shown.
+//!
+//! The sensitivity part varies parameters of the checked IR (speeds and μ of the scenario, the
+//! range of the correction coefficient K, the shared yaw-moment gains) to show that a comparison
+//! is not one tuned point. It never tunes: the strategies themselves are only ever changed as
+//! text.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use yawc_dsl::ir::Strategy;
+
+use crate::interp::Interpreter;
+use crate::sim::{self, Metrics, Overrides, Run, Scenario};
+
+/// The scenarios of the report, in the order they appear.
+pub const SCENARIOS: [&str; 4] = ["dlc-mu-split", "dlc-joint", "split-mu-braking", "dlc-dry"];
+
+/// The scenarios the ablation and the gain sensitivity are run on.
+pub const ABLATION_SCENARIOS: [&str; 3] = ["dlc-mu-split", "dlc-joint", "split-mu-braking"];
+
+/// Speeds (km/h) of the speed sensitivity on `dlc-mu-split`.
+pub const SENSITIVITY_SPEEDS_KMH: [f64; 4] = [50.0, 60.0, 70.0, 80.0];
+
+/// Low-side adhesion coefficients of the μ sensitivity on `dlc-mu-split`.
+pub const SENSITIVITY_MU_LOW: [f64; 3] = [0.1, 0.2, 0.3];
+
+/// Half-widths of the K output range `[1 − w, 1 + w]` of the K sensitivity.
+pub const SENSITIVITY_K_HALF_WIDTH: [f64; 3] = [0.2, 0.4, 0.6];
+
+/// Factors on the shared yaw-moment gains (base gains and Δk ranges) of the gain sensitivity.
+pub const SENSITIVITY_GAIN_FACTOR: [f64; 3] = [0.5, 1.0, 2.0];
+
+/// The paper's reported error reductions of adaptive against ordinary control (section 3.1):
+/// "reduced by up to 55 and 58.8 %" for yaw rate and sideslip on the μ-split road. For the joint
+/// road (section 3.2) the paper gives no figure, only that adaptive is best.
+pub const PAPER_MU_SPLIT_REDUCTION: (f64, f64) = (55.0, 58.8);
+
+/// A strategy to compare, under the label the report uses for it.
+#[derive(Clone, Debug)]
+pub struct Entry {
+    /// The strategy's name (its `strategy` header) or, for a variant, a description.
+    pub label: String,
+    /// The file it came from, shown in the report.
+    pub source: PathBuf,
+    /// The checked strategy.
+    pub strategy: Strategy,
+}
+
+/// What to report on.
+#[derive(Clone, Debug)]
+pub struct ReportInput {
+    /// The strategies compared side by side (by default speed-only, ordinary, adaptive).
+    pub strategies: Vec<Entry>,
+    /// Variants of adaptive with one μ adaptation switched off each (`strategies/ablation/`).
+    pub ablations: Vec<Entry>,
+}
+
+/// Why the report could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error("no strategies to report on")]
+    NoStrategies,
+    #[error("cannot write {path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot draw the plots: {0}")]
+    Plot(#[from] sim::PlotError),
+    #[error("{0}")]
+    Scenario(#[from] sim::ScenarioError),
+}
+
+/// What was written, for the CLI to print.
+#[derive(Clone, Debug)]
+pub struct ReportSummary {
+    /// `DIR/report.md`.
+    pub markdown: PathBuf,
+    /// `DIR/report.json`.
+    pub json: PathBuf,
+    /// Every plot written.
+    pub plots: Vec<PathBuf>,
+    /// The number of simulations run.
+    pub runs: usize,
+    /// The outcome of each acceptance check of the comparison.
+    pub checks: Vec<Check>,
+}
+
+/// One ordering the comparison is expected to show, and whether it did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Check {
+    pub description: String,
+    pub holds: bool,
+}
+
+/// One simulation to run.
+struct Job {
+    /// Progress and table label.
+    label: String,
+    strategy: Strategy,
+    scenario: Scenario,
+}
+
+/// Runs `jobs` on all cores; `progress` is called once per finished run with a line to print.
+fn run_jobs(jobs: &[Job], progress: &(dyn Fn(&str) + Sync)) -> Vec<Run> {
+    let results: Vec<Mutex<Option<Run>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let workers = std::thread::available_parallelism().map_or(1, |n| n.get());
+    std::thread::scope(|scope| {
+        for _ in 0..workers.min(jobs.len()) {
+            scope.spawn(|| loop {
+                let index = next.fetch_add(1, Ordering::Relaxed);
+                let Some(job) = jobs.get(index) else { break };
+                let started = std::time::Instant::now();
+                let mut controller = Interpreter::new(&job.strategy);
+                let run = sim::run(&job.scenario, &mut controller);
+                let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
+                progress(&format!(
+                    "[{finished}/{}] {} on {}: {:.2} s{}",
+                    jobs.len(),
+                    job.label,
+                    job.scenario.name,
+                    started.elapsed().as_secs_f64(),
+                    if run.metrics.completed {
+                        ""
+                    } else {
+                        " (not completed)"
+                    }
+                ));
+                if let Ok(mut slot) = results[index].lock() {
+                    *slot = Some(run);
+                }
+            });
+        }
+    });
+    results
+        .into_iter()
+        .map(|slot| {
+            slot.into_inner()
+                .ok()
+                .flatten()
+                .expect("every job index is claimed by exactly one worker, which fills its slot")
+        })
+        .collect()
+}
+
+/// Relative reduction of `adaptive` against `ordinary` in percent (positive = adaptive smaller).
+pub fn reduction(ordinary: f64, adaptive: f64) -> f64 {
+    if ordinary > 0.0 {
+        100.0 * (ordinary - adaptive) / ordinary
+    } else {
+        0.0
+    }
+}
+
+/// The strategy with the K output range `[1 − w, 1 + w]`, or `None` if it has no K correction.
+pub fn with_correction_range(strategy: &Strategy, half_width: f64) -> Option<Strategy> {
+    let index = strategy.yaw_moment.as_ref()?.correction?;
+    let mut varied = strategy.clone();
+    varied.fuzzy[index].output.range = [1.0 - half_width, 1.0 + half_width];
+    Some(varied)
+}
+
+/// The strategy with its yaw-moment base gains and Δk ranges multiplied by `factor`, or `None`
+/// if it has no yaw moment control.
+pub fn with_gain_factor(strategy: &Strategy, factor: f64) -> Option<Strategy> {
+    let mut varied = strategy.clone();
+    let yaw = varied.yaw_moment.as_mut()?;
+    yaw.pid.kp *= factor;
+    yaw.pid.ki *= factor;
+    yaw.pid.kd *= factor;
+    let deltas = [yaw.delta_kp, yaw.delta_ki, yaw.delta_kd];
+    for index in deltas.into_iter().flatten() {
+        let range = &mut varied.fuzzy[index].output.range;
+        *range = [range[0] * factor, range[1] * factor];
+    }
+    Some(varied)
+}
+
+fn find<'a>(entries: &'a [Entry], name: &str) -> Option<&'a Entry> {
+    entries.iter().find(|e| e.strategy.name == name)
+}
+
+/// Runs the comparison and writes `report.md`, `report.json` and the plots into `dir`.
+pub fn write_report(
+    input: &ReportInput,
+    dir: &Path,
+    progress: &(dyn Fn(&str) + Sync),
+) -> Result<ReportSummary, ReportError> {
+    if input.strategies.is_empty() {
+        return Err(ReportError::NoStrategies);
+    }
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| ReportError::Io { path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+
+    let ordinary = find(&input.strategies, "ordinary");
+    let adaptive = find(&input.strategies, "adaptive");
+    let pair: Vec<&Entry> = ordinary.into_iter().chain(adaptive).collect();
+
+    // Every simulation of the report, collected first so that they run in parallel.
+    let mut jobs = Vec::new();
+    let mut plan = Plan::default();
+    for name in SCENARIOS {
+        let scenario = sim::scenario(name, &Overrides::default())?;
+        for entry in &input.strategies {
+            plan.main.push(jobs.len());
+            jobs.push(Job {
+                label: entry.label.clone(),
+                strategy: entry.strategy.clone(),
+                scenario: scenario.clone(),
+            });
+        }
+    }
+    for name in ABLATION_SCENARIOS {
+        let scenario = sim::scenario(name, &Overrides::default())?;
+        for entry in adaptive.into_iter().chain(&input.ablations) {
+            plan.ablation.push(jobs.len());
+            jobs.push(Job {
+                label: entry.label.clone(),
+                strategy: entry.strategy.clone(),
+                scenario: scenario.clone(),
+            });
+        }
+    }
+    let mut sensitivity_cases: Vec<(String, String, Overrides, Vec<Strategy>)> = Vec::new();
+    if pair.len() == 2 {
+        let strategies: Vec<Strategy> = pair.iter().map(|e| e.strategy.clone()).collect();
+        for kmh in SENSITIVITY_SPEEDS_KMH {
+            let overrides = Overrides {
+                speed: Some(kmh / 3.6),
+                ..Overrides::default()
+            };
+            sensitivity_cases.push((
+                "speed".into(),
+                format!("{kmh:.0} km/h"),
+                overrides,
+                strategies.clone(),
+            ));
+        }
+        for mu_low in SENSITIVITY_MU_LOW {
+            let overrides = Overrides {
+                mu_low: Some(mu_low),
+                ..Overrides::default()
+            };
+            sensitivity_cases.push((
+                "low-side μ".into(),
+                format!("{mu_low:.1}"),
+                overrides,
+                strategies.clone(),
+            ));
+        }
+        for w in SENSITIVITY_K_HALF_WIDTH {
+            if let Some(varied) = with_correction_range(&pair[1].strategy, w) {
+                sensitivity_cases.push((
+                    "K range".into(),
+                    format!("[{:.1}, {:.1}]", 1.0 - w, 1.0 + w),
+                    Overrides::default(),
+                    vec![pair[0].strategy.clone(), varied],
+                ));
+            }
+        }
+        for factor in SENSITIVITY_GAIN_FACTOR {
+            let varied: Option<Vec<Strategy>> = strategies
+                .iter()
+                .map(|s| with_gain_factor(s, factor))
+                .collect();
+            if let Some(varied) = varied {
+                sensitivity_cases.push((
+                    "yaw-moment gains".into(),
+                    format!("× {factor}"),
+                    Overrides::default(),
+                    varied,
+                ));
+            }
+        }
+    }
+    for (kind, _, overrides, strategies) in &sensitivity_cases {
+        let scenarios: &[&str] = if kind == "speed" || kind == "low-side μ" {
+            &["dlc-mu-split"]
+        } else {
+            &ABLATION_SCENARIOS
+        };
+        let mut indices = Vec::new();
+        for name in scenarios {
+            let scenario = sim::scenario(name, overrides)?;
+            for (strategy, label) in strategies.iter().zip(["ordinary", "adaptive"]) {
+                indices.push(jobs.len());
+                jobs.push(Job {
+                    label: format!("{label} ({kind})"),
+                    strategy: strategy.clone(),
+                    scenario: scenario.clone(),
+                });
+            }
+        }
+        plan.sensitivity.push(indices);
+    }
+
+    let runs = run_jobs(&jobs, progress);
+
+    // Plots, one set per scenario with every strategy overlaid.
+    let mut plots = Vec::new();
+    let per_scenario = input.strategies.len();
+    for (s, name) in SCENARIOS.iter().enumerate() {
+        let scenario = &jobs[plan.main[s * per_scenario]].scenario;
+        let overlaid: Vec<(&str, &Run)> = (0..per_scenario)
+            .map(|k| {
+                let job = plan.main[s * per_scenario + k];
+                (jobs[job].label.as_str(), &runs[job])
+            })
+            .collect();
+        plots.extend(sim::write_plots(&overlaid, scenario, &dir.join(name))?);
+    }
+
+    let metrics_of = |job: usize| &runs[job].metrics;
+    let mut md = String::new();
+    let mut checks = Vec::new();
+    write_header(&mut md, input);
+    for (s, name) in SCENARIOS.iter().enumerate() {
+        let rows: Vec<(&str, &Metrics)> = (0..per_scenario)
+            .map(|k| {
+                let job = plan.main[s * per_scenario + k];
+                (input.strategies[k].label.as_str(), metrics_of(job))
+            })
+            .collect();
+        write_scenario(&mut md, name, &rows, dir);
+        checks.extend(scenario_checks(name, &rows));
+    }
+    if !input.ablations.is_empty() && adaptive.is_some() {
+        let per = 1 + input.ablations.len();
+        let labels: Vec<&str> = adaptive
+            .into_iter()
+            .chain(&input.ablations)
+            .map(|e| e.label.as_str())
+            .collect();
+        let sources: Vec<&Path> = input.ablations.iter().map(|e| e.source.as_path()).collect();
+        let table: Vec<Vec<&Metrics>> = (0..ABLATION_SCENARIOS.len())
+            .map(|s| {
+                (0..per)
+                    .map(|k| metrics_of(plan.ablation[s * per + k]))
+                    .collect()
+            })
+            .collect();
+        write_ablation(&mut md, &labels, &sources, &table);
+    }
+    if !sensitivity_cases.is_empty() {
+        write_sensitivity(&mut md, &sensitivity_cases, &plan.sensitivity, &runs);
+    }
+    write_checks(&mut md, &checks);
+
+    let markdown = dir.join("report.md");
+    std::fs::write(&markdown, md).map_err(io(&markdown))?;
+    let json_value = serde_json::json!({
+        "scenarios": SCENARIOS.iter().enumerate().map(|(s, name)| serde_json::json!({
+            "scenario": name,
+            "results": (0..per_scenario).map(|k| serde_json::json!({
+                "strategy": input.strategies[k].label,
+                "metrics": metrics_of(plan.main[s * per_scenario + k]),
+            })).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
+        "checks": checks.iter().map(|c| serde_json::json!({
+            "check": c.description, "holds": c.holds,
+        })).collect::<Vec<_>>(),
+    });
+    let json = dir.join("report.json");
+    let text = serde_json::to_string_pretty(&json_value).unwrap_or_default();
+    std::fs::write(&json, text).map_err(io(&json))?;
+    Ok(ReportSummary {
+        markdown,
+        json,
+        plots,
+        runs: jobs.len(),
+        checks,
+    })
+}
+
+/// Indices into the job list, by part of the report.
+#[derive(Default)]
+struct Plan {
+    /// Scenario-major, strategy-minor.
+    main: Vec<usize>,
+    /// Ablation scenario-major; adaptive first, then each ablation.
+    ablation: Vec<usize>,
+    /// Per sensitivity case: scenario-major, [ordinary, adaptive] minor.
+    sensitivity: Vec<Vec<usize>>,
+}
+
+fn write_header(md: &mut String, input: &ReportInput) {
+    let _ = writeln!(
+        md,
+        "# yawc report: the paper's strategies on the yawc plant\n"
+    );
+    let _ = writeln!(
+        md,
+        "Every number below was measured by `yawc report` in this run: each strategy runs \
+         through the IR interpreter on the yawc 7-DOF plant (Magic Formula tyres, in-wheel \
+         motors with the Table 3 envelope, preview driver) at a 1 ms control period. The \
+         controller sees the true μ under each wheel (an ideal estimator, as the paper assumes \
+         of its observer).\n"
+    );
+    let _ = writeln!(md, "Strategies:\n");
+    for e in &input.strategies {
+        let _ = writeln!(
+            md,
+            "- **{}** (`{}`): {}",
+            e.label,
+            e.source.display(),
+            e.strategy.description
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nErrors are graded against two references computed from the plant's own parameters: \
+         *μ-limited* is the paper's eqs 4–6 with the true mean μ under the wheels, *intent* is \
+         the unlimited 2-DOF value (what the driver asked for). A strategy that uses the \
+         μ-limited reference itself is favoured by the first, so both are shown. `completed` \
+         means stable recovery (end reached, |β| < 10°, lateral deviation < 5 m); cone hits are \
+         counted apart.\n"
+    );
+}
+
+fn fmt_bool(b: bool) -> &'static str {
+    if b {
+        "yes"
+    } else {
+        "**no**"
+    }
+}
+
+fn write_scenario(md: &mut String, name: &str, rows: &[(&str, &Metrics)], dir: &Path) {
+    let _ = writeln!(md, "## {name}\n");
+    let _ = writeln!(
+        md,
+        "| strategy | γ RMS μ-lim (rad/s) | γ max μ-lim | β RMS μ-lim (rad) | β max μ-lim | \
+         γ RMS intent | β RMS intent | path RMS (m) | path max (m) | cones | max \\|β\\| (°) | \
+         outside β–β̇ region (s) | RMS Mz (N·m) | completed |"
+    );
+    let _ = writeln!(md, "|{}", "---|".repeat(14));
+    for (label, m) in rows {
+        let _ = writeln!(
+            md,
+            "| {label} | {:.4} | {:.4} | {:.5} | {:.5} | {:.4} | {:.5} | {:.3} | {:.3} | {} | {:.2} | {:.2} | {:.0} | {} |",
+            m.yaw_rate_rms_error,
+            m.yaw_rate_max_error,
+            m.sideslip_rms_error,
+            m.sideslip_max_error,
+            m.yaw_rate_rms_error_intent,
+            m.sideslip_rms_error_intent,
+            m.path_rms_error,
+            m.path_max_error,
+            m.cone_violations,
+            m.max_abs_sideslip.to_degrees(),
+            m.time_outside_stability_region,
+            m.rms_yaw_moment,
+            fmt_bool(m.completed),
+        );
+    }
+    let by = |n: &str| rows.iter().find(|(l, _)| *l == n).map(|(_, m)| *m);
+    if let (Some(o), Some(a)) = (by("ordinary"), by("adaptive")) {
+        let paper = if name == "dlc-mu-split" {
+            format!(
+                "{:.1} % / {:.1} %",
+                PAPER_MU_SPLIT_REDUCTION.0, PAPER_MU_SPLIT_REDUCTION.1
+            )
+        } else if name == "dlc-joint" {
+            "no figure; \"best\"".to_string()
+        } else {
+            "not in the paper".to_string()
+        };
+        let _ = writeln!(
+            md,
+            "\nAdaptive against ordinary (reduction of the error; negative = adaptive worse):\n"
+        );
+        let _ = writeln!(
+            md,
+            "| reference | yaw rate RMS | sideslip RMS | yaw rate max | sideslip max | paper (yaw rate / sideslip) |"
+        );
+        let _ = writeln!(md, "|---|---|---|---|---|---|");
+        let _ = writeln!(
+            md,
+            "| μ-limited | {:.1} % | {:.1} % | {:.1} % | {:.1} % | {paper} |",
+            reduction(o.yaw_rate_rms_error, a.yaw_rate_rms_error),
+            reduction(o.sideslip_rms_error, a.sideslip_rms_error),
+            reduction(o.yaw_rate_max_error, a.yaw_rate_max_error),
+            reduction(o.sideslip_max_error, a.sideslip_max_error),
+        );
+        let _ = writeln!(
+            md,
+            "| intent | {:.1} % | {:.1} % | {:.1} % | {:.1} % | |",
+            reduction(o.yaw_rate_rms_error_intent, a.yaw_rate_rms_error_intent),
+            reduction(o.sideslip_rms_error_intent, a.sideslip_rms_error_intent),
+            reduction(o.yaw_rate_max_error_intent, a.yaw_rate_max_error_intent),
+            reduction(o.sideslip_max_error_intent, a.sideslip_max_error_intent),
+        );
+        let _ = writeln!(
+            md,
+            "| path | {:.1} % (RMS) | {:.1} % (max) | | | |",
+            reduction(o.path_rms_error, a.path_rms_error),
+            reduction(o.path_max_error, a.path_max_error),
+        );
+    }
+    let _ = writeln!(md);
+    let plot_dir = dir.join(name);
+    for (suffix, title) in [
+        ("trajectory", "trajectory and cone lines"),
+        ("yaw-rate", "yaw rate"),
+        ("sideslip", "sideslip"),
+        ("phase-plane", "β–β̇ phase plane"),
+        ("torques", "wheel torques"),
+    ] {
+        let file = format!("{name}/{name}-{suffix}.svg");
+        if plot_dir.join(format!("{name}-{suffix}.svg")).exists() {
+            let _ = writeln!(md, "![{name}: {title}]({file})");
+        }
+    }
+    let _ = writeln!(md);
+}
+
+/// The orderings the paper's comparison is expected to show (issue acceptance), per scenario.
+fn scenario_checks(name: &str, rows: &[(&str, &Metrics)]) -> Vec<Check> {
+    let by = |n: &str| rows.iter().find(|(l, _)| *l == n).map(|(_, m)| *m);
+    let mut checks = Vec::new();
+    let (Some(o), Some(a)) = (by("ordinary"), by("adaptive")) else {
+        return checks;
+    };
+    if name == "dlc-mu-split" || name == "dlc-joint" {
+        checks.push(Check {
+            description: format!(
+                "{name}: adaptive has a lower μ-limited yaw-rate RMS error than ordinary"
+            ),
+            holds: a.yaw_rate_rms_error < o.yaw_rate_rms_error,
+        });
+        checks.push(Check {
+            description: format!(
+                "{name}: adaptive has a lower μ-limited sideslip RMS error than ordinary"
+            ),
+            holds: a.sideslip_rms_error < o.sideslip_rms_error,
+        });
+    }
+    if name == "dlc-joint" || name == "split-mu-braking" {
+        if let Some(s) = by("speed_only") {
+            for (label, m) in [("ordinary", o), ("adaptive", a)] {
+                checks.push(Check {
+                    description: format!("{name}: {label} has a lower max |β| than speed-only"),
+                    holds: m.max_abs_sideslip < s.max_abs_sideslip,
+                });
+            }
+        }
+        for (label, m) in [("ordinary", o), ("adaptive", a)] {
+            checks.push(Check {
+                description: format!("{name}: {label} completes (stable recovery)"),
+                holds: m.completed,
+            });
+        }
+    }
+    checks
+}
+
+fn write_ablation(md: &mut String, labels: &[&str], sources: &[&Path], table: &[Vec<&Metrics>]) {
+    let _ = writeln!(md, "## Ablation: each μ adaptation switched off alone\n");
+    let _ = writeln!(
+        md,
+        "Each variant is `adaptive.yaw` with one adaptation removed in its text:\n"
+    );
+    for (label, source) in labels.iter().skip(1).zip(sources) {
+        let _ = writeln!(md, "- **{label}**: `{}`", source.display());
+    }
+    let _ = writeln!(
+        md,
+        "\nμ-limited yaw-rate RMS / sideslip RMS error, max |β| and completion; in brackets the \
+         change against adaptive (positive = the variant is worse, i.e. the adaptation helps).\n"
+    );
+    let _ = write!(md, "| variant |");
+    for name in ABLATION_SCENARIOS {
+        let _ = write!(md, " {name}: γ RMS | β RMS | max \\|β\\| (°) | done |");
+    }
+    let _ = writeln!(md);
+    let _ = writeln!(
+        md,
+        "|---|{}",
+        "---|---|---|---|".repeat(ABLATION_SCENARIOS.len())
+    );
+    for (k, label) in labels.iter().enumerate() {
+        let _ = write!(md, "| {label} |");
+        for row in table {
+            let base = row[0];
+            let m = row[k];
+            let change = |x: f64, b: f64| {
+                if k == 0 {
+                    String::new()
+                } else {
+                    format!(" ({:+.0} %)", -reduction(b, x))
+                }
+            };
+            let _ = write!(
+                md,
+                " {:.4}{} | {:.5}{} | {:.2} | {} |",
+                m.yaw_rate_rms_error,
+                change(m.yaw_rate_rms_error, base.yaw_rate_rms_error),
+                m.sideslip_rms_error,
+                change(m.sideslip_rms_error, base.sideslip_rms_error),
+                m.max_abs_sideslip.to_degrees(),
+                fmt_bool(m.completed),
+            );
+        }
+        let _ = writeln!(md);
+    }
+    let _ = writeln!(md);
+}
+
+fn write_sensitivity(
+    md: &mut String,
+    cases: &[(String, String, Overrides, Vec<Strategy>)],
+    indices: &[Vec<usize>],
+    runs: &[Run],
+) {
+    let _ = writeln!(md, "## Sensitivity\n");
+    let _ = writeln!(
+        md,
+        "Adaptive against ordinary when one thing changes. Speed and low-side μ vary the \
+         `dlc-mu-split` scenario; the K range varies adaptive's correction output; the gain \
+         factor multiplies the yaw-moment base gains and Δk ranges of both strategies alike. \
+         Cells: μ-limited yaw-rate RMS error ordinary → adaptive (reduction), and whether both \
+         completed.\n"
+    );
+    let mut kind_seen = String::new();
+    for ((kind, value, _, _), idx) in cases.iter().zip(indices) {
+        let scenarios: &[&str] = if kind == "speed" || kind == "low-side μ" {
+            &["dlc-mu-split"]
+        } else {
+            &ABLATION_SCENARIOS
+        };
+        if *kind != kind_seen {
+            let _ = writeln!(md);
+            let _ = write!(md, "| {kind} |");
+            for s in scenarios {
+                let _ = write!(md, " {s}: γ RMS | β RMS | completed |");
+            }
+            let _ = writeln!(md);
+            let _ = writeln!(md, "|---|{}", "---|---|---|".repeat(scenarios.len()));
+            kind_seen.clone_from(kind);
+        }
+        let _ = write!(md, "| {value} |");
+        for pair in idx.chunks(2) {
+            let (o, a) = (&runs[pair[0]].metrics, &runs[pair[1]].metrics);
+            let _ = write!(
+                md,
+                " {:.4} → {:.4} ({:+.0} %) | {:.5} → {:.5} ({:+.0} %) | {} / {} |",
+                o.yaw_rate_rms_error,
+                a.yaw_rate_rms_error,
+                reduction(o.yaw_rate_rms_error, a.yaw_rate_rms_error),
+                o.sideslip_rms_error,
+                a.sideslip_rms_error,
+                reduction(o.sideslip_rms_error, a.sideslip_rms_error),
+                fmt_bool(o.completed),
+                fmt_bool(a.completed),
+            );
+        }
+        let _ = writeln!(md);
+    }
+    let _ = writeln!(md);
+}
+
+fn write_checks(md: &mut String, checks: &[Check]) {
+    if checks.is_empty() {
+        return;
+    }
+    let _ = writeln!(md, "## Orderings the comparison is expected to show\n");
+    for c in checks {
+        let mark = if c.holds {
+            "holds"
+        } else {
+            "**does not hold**"
+        };
+        let _ = writeln!(md, "- {}: {mark}", c.description);
+    }
+    let _ = writeln!(md);
+}

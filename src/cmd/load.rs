@@ -1,0 +1,39 @@
+//! Reading and compiling strategy files for the subcommands, with diagnostics rendered to stderr.
+
+use std::path::Path;
+
+use yawc_dsl::ir::Strategy;
+
+/// Why a strategy file could not be loaded; the message is already on stderr.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LoadError {
+    /// The file could not be read at all.
+    Unreadable,
+    /// The file was read and has diagnostics.
+    Invalid,
+}
+
+/// The bytes of `path` decoded as UTF-8 source, or the diagnostic rendered to stderr.
+pub fn source(path: &Path) -> Result<String, LoadError> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| {
+        eprintln!("error: cannot read {name}: {e}");
+        LoadError::Unreadable
+    })?;
+    match yawc_dsl::source_from_bytes(&bytes) {
+        Ok(text) => Ok(text.to_owned()),
+        Err(d) => {
+            eprint!("{}", d.render(&name, &String::from_utf8_lossy(&bytes)));
+            Err(LoadError::Invalid)
+        }
+    }
+}
+
+/// The checked strategy of `path`, or its diagnostics rendered to stderr.
+pub fn strategy(path: &Path) -> Result<Strategy, LoadError> {
+    let text = source(path)?;
+    yawc_dsl::compile(&text).map_err(|d| {
+        eprint!("{}", d.render(&path.display().to_string(), &text));
+        LoadError::Invalid
+    })
+}
