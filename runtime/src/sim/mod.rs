@@ -57,7 +57,7 @@ pub use road::{Patch, Road};
 pub use scenario::{
     scenario, scenarios, End, Overrides, Scenario, ScenarioError, ScenarioSpec, SpeedProfile,
 };
-pub use tyre::{MagicFormula, Tyre, TyreForce};
+pub use tyre::{MagicFormula, OperatingPoint, Tyre, TyreForce};
 
 use crate::kernels::reference::{limited, paper_limits, BicycleParams};
 use crate::{Command, Controller, Sensors};
@@ -159,7 +159,14 @@ impl<'a> Simulation<'a> {
 
     /// μ under each wheel at the present contact points.
     pub fn wheel_mu(&self) -> [f64; 4] {
-        let (sin_psi, cos_psi) = (libm::sin(self.state.heading), libm::cos(self.state.heading));
+        self.wheel_mu_at(&self.heading_sin_cos())
+    }
+
+    fn heading_sin_cos(&self) -> (f64, f64) {
+        (libm::sin(self.state.heading), libm::cos(self.state.heading))
+    }
+
+    fn wheel_mu_at(&self, &(sin_psi, cos_psi): &(f64, f64)) -> [f64; 4] {
         let mut mu = [0.0; 4];
         for (m, (xi, yi)) in mu.iter_mut().zip(self.scenario.plant.wheel_positions()) {
             let x = self.state.x + xi * cos_psi - yi * sin_psi;
@@ -171,6 +178,10 @@ impl<'a> Simulation<'a> {
 
     /// What the controller would receive now.
     pub fn sensors(&self) -> Sensors {
+        self.sensors_at(&self.heading_sin_cos())
+    }
+
+    fn sensors_at(&self, heading: &(f64, f64)) -> Sensors {
         let s = &self.state;
         let (_, alpha) = self.plant.slips(s, self.driver.delta_f);
         Sensors {
@@ -184,15 +195,14 @@ impl<'a> Simulation<'a> {
             delta_f: self.driver.delta_f,
             vx_des: self.scenario.speed_demand(self.time),
             fz: self.plant.wheel_loads(self.ax, self.ay),
-            mu: self.wheel_mu(),
+            mu: self.wheel_mu_at(heading),
             omega: s.omega,
             alpha,
         }
     }
 
-    fn outside_lanes(&self) -> bool {
+    fn outside_lanes(&self, &(sin_psi, cos_psi): &(f64, f64)) -> bool {
         let s = &self.state;
-        let (sin_psi, cos_psi) = (libm::sin(s.heading), libm::cos(s.heading));
         self.scenario.plant.body_corners().iter().any(|(xi, yi)| {
             let x = s.x + xi * cos_psi - yi * sin_psi;
             let y = s.y + xi * sin_psi + yi * cos_psi;
@@ -204,9 +214,15 @@ impl<'a> Simulation<'a> {
     /// the period's start. After the run has finished it returns the last state unchanged.
     pub fn step<C: Controller + ?Sized>(&mut self, controller: &mut C) -> Sample {
         let dt = self.scenario.control_period;
-        let sensors = self.sensors();
+        let heading = self.heading_sin_cos();
+        let sensors = self.sensors_at(&heading);
         if self.finished {
-            return self.sample(&sensors, &Command::default(), &WheelOutputs::default());
+            return self.sample(
+                &sensors,
+                &Command::default(),
+                &WheelOutputs::default(),
+                &heading,
+            );
         }
         let mut command = controller.step(&sensors, dt);
         for torque in command.torque.iter_mut() {
@@ -242,7 +258,7 @@ impl<'a> Simulation<'a> {
             }
             state = next;
         }
-        let sample = self.sample(&sensors, &command, &outputs);
+        let sample = self.sample(&sensors, &command, &outputs, &heading);
         let graded = {
             let (x0, x1) = self.scenario.course.graded_span();
             sample.x >= x0 && sample.x <= x1
@@ -280,7 +296,13 @@ impl<'a> Simulation<'a> {
         sample
     }
 
-    fn sample(&self, sensors: &Sensors, command: &Command, outputs: &WheelOutputs) -> Sample {
+    fn sample(
+        &self,
+        sensors: &Sensors,
+        command: &Command,
+        outputs: &WheelOutputs,
+        heading: &(f64, f64),
+    ) -> Sample {
         let s = &self.state;
         let mu_mean = 0.25 * sensors.mu.iter().sum::<f64>();
         let (yaw_rate_intent, sideslip_intent) =
@@ -312,7 +334,7 @@ impl<'a> Simulation<'a> {
             sideslip_intent,
             path_offset: self.scenario.course.centre_offset(s.x, s.y).unwrap_or(0.0),
             preview_error: self.driver.preview_error,
-            outside_lanes: self.outside_lanes(),
+            outside_lanes: self.outside_lanes(heading),
             outside_stability_region: metrics::outside_stability_region(
                 sensors.beta,
                 sensors.beta_dot,

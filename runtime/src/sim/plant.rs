@@ -33,7 +33,7 @@
 //! inputs give bit-identical trajectories.
 
 use super::motor::MotorParams;
-use super::tyre::{MagicFormula, Tyre, TyreForce};
+use super::tyre::{MagicFormula, OperatingPoint, Tyre, TyreForce};
 use crate::kernels::reference::BicycleParams;
 
 /// Standard gravity (m/s²).
@@ -264,6 +264,39 @@ pub struct WheelOutputs {
     pub direct_yaw_moment: f64,
 }
 
+/// Inputs-derived constants of one integration step.
+#[derive(Clone, Copy, Debug)]
+struct Held {
+    sin_delta: f64,
+    cos_delta: f64,
+    /// Heading at the start of the step and its sine and cosine: the stages' headings differ
+    /// from it by at most γ h, so their sines and cosines follow by the angle-addition formulas
+    /// with a short series for the increment.
+    heading: f64,
+    sin_heading: f64,
+    cos_heading: f64,
+    points: [OperatingPoint; 4],
+}
+
+impl Held {
+    /// sin ψ and cos ψ for a stage heading ψ.
+    fn heading_sin_cos(&self, heading: f64) -> (f64, f64) {
+        let d = heading - self.heading;
+        if d.abs() > 0.05 {
+            return (libm::sin(heading), libm::cos(heading));
+        }
+        // |d| ≤ 0.05: the series below are exact to 1e-17 (next terms d⁹/9!, d⁸/8!).
+        let d2 = d * d;
+        let sin_d =
+            d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+        let cos_d = 1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
+        (
+            self.sin_heading * cos_d + self.cos_heading * sin_d,
+            self.cos_heading * cos_d - self.sin_heading * sin_d,
+        )
+    }
+}
+
 /// Parameters with the tyre's peak arguments solved: what the equations are evaluated with.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Plant {
@@ -342,16 +375,42 @@ impl Plant {
             } else {
                 (vx_i, vy_i)
             };
-            let reference = vxw.abs().max(p.low_speed);
-            kappa[i] = (state.omega[i] * p.wheel_radius - vxw) / reference;
-            tan_alpha[i] = vyw / reference;
+            let inverse_reference = 1.0 / vxw.abs().max(p.low_speed);
+            kappa[i] = (state.omega[i] * p.wheel_radius - vxw) * inverse_reference;
+            tan_alpha[i] = vyw * inverse_reference;
         }
     }
 
     /// The plant equations: rates at `state` under `input`, and the wheel quantities.
     pub fn rates(&self, state: &PlantState, input: &PlantInput) -> (PlantRate, WheelOutputs) {
+        self.rates_held(state, input, &self.held(state, input))
+    }
+
+    /// What stays constant over a step: the steer's sine and cosine and the tyres' operating
+    /// points at the held loads and μ.
+    fn held(&self, state: &PlantState, input: &PlantInput) -> Held {
+        let mut points = [OperatingPoint::default(); 4];
+        for (point, (fz, mu)) in points.iter_mut().zip(input.fz.iter().zip(input.mu.iter())) {
+            *point = self.tyre.operating_point(*fz, *mu);
+        }
+        Held {
+            sin_delta: libm::sin(input.delta_f),
+            cos_delta: libm::cos(input.delta_f),
+            heading: state.heading,
+            sin_heading: libm::sin(state.heading),
+            cos_heading: libm::cos(state.heading),
+            points,
+        }
+    }
+
+    fn rates_held(
+        &self,
+        state: &PlantState,
+        input: &PlantInput,
+        held: &Held,
+    ) -> (PlantRate, WheelOutputs) {
         let p = &self.params;
-        let (sin_delta, cos_delta) = (libm::sin(input.delta_f), libm::cos(input.delta_f));
+        let (sin_delta, cos_delta) = (held.sin_delta, held.cos_delta);
         let mut kappa = [0.0; 4];
         let mut tan_alpha = [0.0; 4];
         self.slip_kinematics(state, sin_delta, cos_delta, &mut kappa, &mut tan_alpha);
@@ -364,9 +423,7 @@ impl Plant {
         let (mut fx_body, mut fy_body, mut yaw_moment, mut direct) = (0.0, 0.0, 0.0, 0.0);
         let mut omega_dot = [0.0; 4];
         for i in 0..4 {
-            let force = self
-                .tyre
-                .force(input.fz[i], input.mu[i], kappa[i], tan_alpha[i]);
+            let force = self.tyre.force_at(&held.points[i], kappa[i], tan_alpha[i]);
             outputs.force[i] = force;
             let (fxb, fyb, fxb_x, fxb_y) = if i < 2 {
                 (
@@ -384,13 +441,13 @@ impl Plant {
             yaw_moment += xi * fyb - yi * fxb;
             direct += xi * fxb_y - yi * fxb_x;
             // Rolling resistance opposes the spin, faded in over the first 0.1 m/s.
-            let rolling_direction = (state.omega[i] * p.wheel_radius / 0.1).clamp(-1.0, 1.0);
+            let rolling_direction = (state.omega[i] * p.wheel_radius * 10.0).clamp(-1.0, 1.0);
             let rolling = p.rolling_resistance * input.fz[i] * p.wheel_radius * rolling_direction;
             omega_dot[i] =
                 (input.torque[i] - p.wheel_radius * force.fx - rolling) / p.wheel_inertia;
         }
         outputs.direct_yaw_moment = direct;
-        let (sin_psi, cos_psi) = (libm::sin(state.heading), libm::cos(state.heading));
+        let (sin_psi, cos_psi) = held.heading_sin_cos(state.heading);
         let rate = PlantRate {
             x: state.vx * cos_psi - state.vy * sin_psi,
             y: state.vx * sin_psi + state.vy * cos_psi,
@@ -412,10 +469,11 @@ impl Plant {
         input: &PlantInput,
         h: f64,
     ) -> (PlantState, PlantRate, WheelOutputs) {
-        let (k1, outputs) = self.rates(state, input);
-        let (k2, _) = self.rates(&state.add_scaled(&k1, 0.5 * h), input);
-        let (k3, _) = self.rates(&state.add_scaled(&k2, 0.5 * h), input);
-        let (k4, _) = self.rates(&state.add_scaled(&k3, h), input);
+        let held = self.held(state, input);
+        let (k1, outputs) = self.rates_held(state, input, &held);
+        let (k2, _) = self.rates_held(&state.add_scaled(&k1, 0.5 * h), input, &held);
+        let (k3, _) = self.rates_held(&state.add_scaled(&k2, 0.5 * h), input, &held);
+        let (k4, _) = self.rates_held(&state.add_scaled(&k3, h), input, &held);
         let combine = |a: f64, b: f64, c: f64, d: f64| (a + 2.0 * b + 2.0 * c + d) / 6.0;
         let mut omega = [0.0; 4];
         for (i, w) in omega.iter_mut().enumerate() {

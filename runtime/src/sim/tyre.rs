@@ -150,21 +150,114 @@ pub struct TyreForce {
     pub fy: f64,
 }
 
-/// A Magic Formula tyre with its peak arguments solved once; evaluating it never allocates.
+/// Normalised slips covered by the shape tables; beyond, the closed form is evaluated.
+const TABLE_INTERVALS: usize = 1024;
+/// Table intervals per unit of normalised slip (the table spans 0 ≤ s ≤ 8).
+const TABLE_DENSITY: f64 = 128.0;
+
+/// The pure-slip shape `G(s) = sin(C atan(φ s − E (φ s − atan(φ s))))` of one direction
+/// (the force over its peak D, at normalised slip s), tabulated with its exact derivative on
+/// `0 ≤ s ≤ 8` in steps of 1/128 and interpolated by cubic Hermite polynomials. The
+/// interpolation error is of order `h⁴ max|G⁗| / 384`, below 1e-8 of the peak (checked against
+/// the closed form in the tests); beyond s = 8 the closed form is used. The table turns the four
+/// arctangents and two sines per wheel and RK4 stage into two table reads, which is what lets
+/// the simulator run far above real time.
+#[derive(Clone, Copy, PartialEq)]
+struct ShapeTable {
+    shape: f64,
+    curvature: f64,
+    peak_argument: f64,
+    /// (G, dG/ds) at s = i / 128.
+    knots: [[f64; 2]; TABLE_INTERVALS + 1],
+}
+
+impl core::fmt::Debug for ShapeTable {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("ShapeTable")
+            .field("shape", &self.shape)
+            .field("curvature", &self.curvature)
+            .field("peak_argument", &self.peak_argument)
+            .finish_non_exhaustive()
+    }
+}
+
+impl ShapeTable {
+    fn new(shape: f64, curvature: f64, peak_argument: f64) -> Self {
+        let mut table = ShapeTable {
+            shape,
+            curvature,
+            peak_argument,
+            knots: [[0.0; 2]; TABLE_INTERVALS + 1],
+        };
+        for (i, knot) in table.knots.iter_mut().enumerate() {
+            let s = i as f64 / TABLE_DENSITY;
+            *knot = [
+                exact_shape(shape, curvature, peak_argument, s),
+                exact_shape_slope(shape, curvature, peak_argument, s),
+            ];
+        }
+        table
+    }
+
+    /// G(s) for s ≥ 0.
+    #[inline]
+    fn value(&self, s: f64) -> f64 {
+        let u = s * TABLE_DENSITY;
+        if u.is_nan() || u >= TABLE_INTERVALS as f64 {
+            return exact_shape(self.shape, self.curvature, self.peak_argument, s);
+        }
+        let i = u as usize;
+        let t = u - i as f64;
+        let [v0, m0] = self.knots[i];
+        let [v1, m1] = self.knots[i + 1];
+        let h = 1.0 / TABLE_DENSITY;
+        let one_minus = 1.0 - t;
+        let t2 = t * t;
+        let h00 = (1.0 + 2.0 * t) * one_minus * one_minus;
+        let h10 = t * one_minus * one_minus;
+        let h01 = t2 * (3.0 - 2.0 * t);
+        let h11 = t2 * (t - 1.0);
+        h00 * v0 + h10 * h * m0 + h01 * v1 + h11 * h * m1
+    }
+}
+
+/// `sin(C atan(φ s − E (φ s − atan(φ s))))`.
+fn exact_shape(shape: f64, curvature: f64, peak_argument: f64, s: f64) -> f64 {
+    let u = peak_argument * s;
+    libm::sin(shape * libm::atan(u - curvature * (u - libm::atan(u))))
+}
+
+/// d/ds of [`exact_shape`].
+fn exact_shape_slope(shape: f64, curvature: f64, peak_argument: f64, s: f64) -> f64 {
+    let u = peak_argument * s;
+    let w = u - curvature * (u - libm::atan(u));
+    let dw_ds = peak_argument * (1.0 - curvature + curvature / (1.0 + u * u));
+    libm::cos(shape * libm::atan(w)) * shape * dw_ds / (1.0 + w * w)
+}
+
+/// A Magic Formula tyre with its peak arguments solved and its shapes tabulated once;
+/// evaluating it never allocates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tyre {
     coefficients: MagicFormula,
     peak_argument_x: f64,
     peak_argument_y: f64,
+    shape_x: ShapeTable,
+    shape_y: ShapeTable,
 }
 
 impl Tyre {
     /// Prepare a tyre from its coefficients.
     pub fn new(coefficients: MagicFormula) -> Self {
+        let c = &coefficients;
+        let peak_argument_x = peak_argument(c.pcx1, c.pex1);
+        let peak_argument_y = peak_argument(c.pcy1, c.pey1);
         Tyre {
             coefficients,
-            peak_argument_x: peak_argument(coefficients.pcx1, coefficients.pex1),
-            peak_argument_y: peak_argument(coefficients.pcy1, coefficients.pey1),
+            peak_argument_x,
+            peak_argument_y,
+            shape_x: ShapeTable::new(c.pcx1, c.pex1, peak_argument_x),
+            shape_y: ShapeTable::new(c.pcy1, c.pey1, peak_argument_y),
         }
     }
 
@@ -185,38 +278,97 @@ impl Tyre {
         self.peak_argument_y * c.pcy1 * c.peak_lateral(fz, mu) / c.cornering_stiffness(fz)
     }
 
-    /// Combined-slip forces at load `fz` (N), adhesion `mu`, slip ratio `kappa` and `tan α`.
-    /// A wheel without load or on a road without grip carries no force.
-    pub fn force(&self, fz: f64, mu: f64, kappa: f64, tan_alpha: f64) -> TyreForce {
+    /// The load- and μ-dependent factors at load `fz` (N) and adhesion `mu`: computed once per
+    /// integration step, since loads and μ are held over it.
+    pub fn operating_point(&self, fz: f64, mu: f64) -> OperatingPoint {
         let c = &self.coefficients;
         let dx = c.peak_longitudinal(fz, mu);
         let dy = c.peak_lateral(fz, mu);
         if dx <= 0.0 || dy <= 0.0 {
-            return TyreForce::default();
+            return OperatingPoint::default();
         }
         let kx = c.slip_stiffness(fz);
         let ky = c.cornering_stiffness(fz);
-        let bx = kx / (c.pcx1 * dx);
-        let by = ky / (c.pcy1 * dy);
+        OperatingPoint {
+            dx,
+            dy,
+            kx,
+            ky,
+            x_scale: kx / (c.pcx1 * dx) / self.peak_argument_x,
+            y_scale: ky / (c.pcy1 * dy) / self.peak_argument_y,
+        }
+    }
+
+    /// Combined-slip forces at load `fz` (N), adhesion `mu`, slip ratio `kappa` and `tan α`.
+    /// A wheel without load or on a road without grip carries no force.
+    pub fn force(&self, fz: f64, mu: f64, kappa: f64, tan_alpha: f64) -> TyreForce {
+        self.force_at(&self.operating_point(fz, mu), kappa, tan_alpha)
+    }
+
+    /// Combined-slip forces at a prepared operating point.
+    #[inline]
+    pub fn force_at(&self, point: &OperatingPoint, kappa: f64, tan_alpha: f64) -> TyreForce {
+        if point.dx <= 0.0 {
+            return TyreForce::default();
+        }
         // Normalised slips: 1 at the pure-slip peak.
-        let sx = kappa * bx / self.peak_argument_x;
-        let sy = tan_alpha * by / self.peak_argument_y;
+        let sx = kappa * point.x_scale;
+        let sy = tan_alpha * point.y_scale;
         let s = libm::sqrt(sx * sx + sy * sy);
         if s < 1e-9 {
             return TyreForce {
-                fx: kx * kappa,
-                fy: -ky * tan_alpha,
+                fx: point.kx * kappa,
+                fy: -point.ky * tan_alpha,
             };
         }
-        let ux = self.peak_argument_x * s;
-        let uy = self.peak_argument_y * s;
-        let fx0 = dx * libm::sin(c.pcx1 * libm::atan(ux - c.pex1 * (ux - libm::atan(ux))));
-        let fy0 = dy * libm::sin(c.pcy1 * libm::atan(uy - c.pey1 * (uy - libm::atan(uy))));
+        let inverse = 1.0 / s;
         TyreForce {
-            fx: fx0 * sx / s,
-            fy: -fy0 * sy / s,
+            fx: point.dx * self.shape_x.value(s) * sx * inverse,
+            fy: -point.dy * self.shape_y.value(s) * sy * inverse,
         }
     }
+
+    /// [`Tyre::force`] with the closed-form shape instead of the table: the reference the
+    /// table is tested against.
+    pub fn force_exact(&self, fz: f64, mu: f64, kappa: f64, tan_alpha: f64) -> TyreForce {
+        let c = &self.coefficients;
+        let point = self.operating_point(fz, mu);
+        if point.dx <= 0.0 {
+            return TyreForce::default();
+        }
+        let sx = kappa * point.x_scale;
+        let sy = tan_alpha * point.y_scale;
+        let s = libm::sqrt(sx * sx + sy * sy);
+        if s < 1e-9 {
+            return TyreForce {
+                fx: point.kx * kappa,
+                fy: -point.ky * tan_alpha,
+            };
+        }
+        let gx = exact_shape(c.pcx1, c.pex1, self.peak_argument_x, s);
+        let gy = exact_shape(c.pcy1, c.pey1, self.peak_argument_y, s);
+        TyreForce {
+            fx: point.dx * gx * sx / s,
+            fy: -point.dy * gy * sy / s,
+        }
+    }
+}
+
+/// The factors of one tyre at one load and μ (see [`Tyre::operating_point`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct OperatingPoint {
+    /// Longitudinal peak D_x (N); 0 when the wheel carries no force.
+    pub dx: f64,
+    /// Lateral peak D_y (N).
+    pub dy: f64,
+    /// Slip stiffness K_x (N).
+    pub kx: f64,
+    /// Cornering stiffness K_y (N/rad).
+    pub ky: f64,
+    /// κ to normalised slip: B_x / φ_x.
+    pub x_scale: f64,
+    /// tan α to normalised slip: B_y / φ_y.
+    pub y_scale: f64,
 }
 
 impl Default for Tyre {
@@ -289,6 +441,26 @@ mod tests {
         let pure = tyre.force(fz, mu, 0.0, 0.02).fy;
         let combined = tyre.force(fz, mu, 0.05, 0.02).fy;
         assert!(combined.abs() < pure.abs());
+    }
+
+    #[test]
+    fn tabulated_shape_matches_the_closed_form() {
+        let tyre = Tyre::default();
+        let (fz, mu) = (4153.0, 0.75);
+        let d = MagicFormula::default().peak_lateral(fz, mu);
+        let mut worst = 0.0_f64;
+        for i in 0..20_000 {
+            let kappa = -1.2 + 2.4 * f64::from(i) / 19_999.0;
+            for tan_alpha in [0.0, 0.003, -0.02, 0.05, 0.3, 1.5] {
+                let table = tyre.force(fz, mu, kappa, tan_alpha);
+                let exact = tyre.force_exact(fz, mu, kappa, tan_alpha);
+                worst = worst
+                    .max((table.fx - exact.fx).abs())
+                    .max((table.fy - exact.fy).abs());
+            }
+        }
+        // Below 1e-8 of the peak force (3e-9 measured).
+        assert!(worst < 1e-8 * d, "{worst}");
     }
 
     #[test]
