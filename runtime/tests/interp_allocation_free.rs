@@ -59,6 +59,6 @@ fn step_does_not_allocate() {
     }
     // The counter works: a Vec allocates.
     let before = ALLOCATIONS.load(Ordering::SeqCst);
-    let v = vec![1u8; 16];
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before && v.len() == 16);
+    let v: Vec<u8> = Vec::with_capacity(16);
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before && v.capacity() >= 16);
 }
