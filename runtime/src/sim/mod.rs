@@ -352,7 +352,7 @@ fn sideslip(vx: f64, vy: f64) -> f64 {
 pub fn run<C: Controller + ?Sized>(scenario: &Scenario, controller: &mut C) -> Run {
     controller.reset();
     let mut simulation = Simulation::new(scenario);
-    let mut samples = Vec::with_capacity(scenario.max_steps());
+    let mut samples = Vec::with_capacity(scenario.expected_steps());
     while !simulation.is_finished() {
         samples.push(simulation.step(controller));
     }

@@ -174,6 +174,21 @@ impl Scenario {
         }
     }
 
+    /// Number of control periods a run is expected to take (at the scenario speed, plus 10 %),
+    /// capped by [`Scenario::max_steps`]: the trace capacity [`super::run`] reserves.
+    pub fn expected_steps(&self) -> usize {
+        let duration = match self.end {
+            End::Distance(x) => x / self.speed.max(1.0),
+            End::Time(t) => t,
+        };
+        let steps = (1.1 * duration / self.control_period).ceil();
+        if steps.is_finite() && steps > 0.0 {
+            (steps as usize).min(self.max_steps())
+        } else {
+            self.max_steps()
+        }
+    }
+
     /// Number of control periods a run may take at most.
     pub fn max_steps(&self) -> usize {
         let steps = (self.max_time / self.control_period).ceil();
