@@ -340,7 +340,7 @@ pub fn write_report(
             })
             .collect();
         write_scenario(&mut md, name, &rows, dir);
-        checks.extend(scenario_checks(name, &rows));
+        checks.extend(orderings(name, &rows));
     }
     if !input.ablations.is_empty() && adaptive.is_some() {
         let per = 1 + input.ablations.len();
@@ -532,8 +532,12 @@ fn write_scenario(md: &mut String, name: &str, rows: &[(&str, &Metrics)], dir: &
     let _ = writeln!(md);
 }
 
-/// The orderings the paper's comparison is expected to show (issue acceptance), per scenario.
-fn scenario_checks(name: &str, rows: &[(&str, &Metrics)]) -> Vec<Check> {
+/// The orderings the paper's comparison is expected to show on scenario `name`, given the
+/// metrics of the strategies by name (`speed_only`, `ordinary`, `adaptive`): adaptive's
+/// μ-limited yaw-rate and sideslip RMS errors below ordinary's on `dlc-mu-split` and
+/// `dlc-joint`; on `dlc-joint` and `split-mu-braking` both DYC strategies below speed-only in
+/// max |β| and both completing.
+pub fn orderings(name: &str, rows: &[(&str, &Metrics)]) -> Vec<Check> {
     let by = |n: &str| rows.iter().find(|(l, _)| *l == n).map(|(_, m)| *m);
     let mut checks = Vec::new();
     let (Some(o), Some(a)) = (by("ordinary"), by("adaptive")) else {
