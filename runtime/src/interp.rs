@@ -35,8 +35,9 @@
 //! The step is *good* when `dt` is finite and positive, every sensor is finite, every signal and
 //! `mz_des` are finite, the allocation problem is well formed and solved, and the torques are
 //! finite. Otherwise the command is the fallback: torques
-//! `equal_split(fx_des if finite else 0)` (within each wheel's motor envelope; zero on a wheel
-//! whose speed is not finite), `mz_des = 0`, `allocation_residual = 0`, `fallback = true`, the
+//! [`allocation::fallback_torques`]`(fx_des)`, the equal split of `fx_des` (0 if not finite)
+//! within each wheel's motor envelope and, when the strategy uses it, friction bound (zero on a
+//! wheel whose inputs are not finite), `mz_des = 0`, `allocation_residual = 0`, `fallback = true`, the
 //! other intermediates as computed. Only a good step updates the controller state (PID
 //! integrators and filters, previous torques, active-set warm start); a fallback step leaves
 //! it as it was.
@@ -564,12 +565,13 @@ impl Controller for Interpreter {
         if good {
             self.state = state;
         } else {
-            command.torque = allocation::equal_split(
-                fx_des,
-                &model.bounds.motor,
-                &sensors.omega,
-                model.geometry.wheel_radius,
-            );
+            let wheels = WheelInputs {
+                fz: sensors.fz,
+                mu: wheel_mu,
+                omega: sensors.omega,
+                alpha: sensors.alpha,
+            };
+            command.torque = allocation::fallback_torques(fx_des, &model.bounds, &wheels);
             command.mz_des = 0.0;
             command.allocation_residual = 0.0;
             command.fallback = true;

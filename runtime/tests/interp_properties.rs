@@ -85,8 +85,10 @@ proptest! {
                 }
                 if command.fallback {
                     prop_assert_eq!(command.mz_des, 0.0);
-                } else if let Allocation::Optimal(_) = strategy.allocation {
-                    // Every optimal strategy here has the friction bound on (eq 9).
+                }
+                if let Allocation::Optimal(_) = strategy.allocation {
+                    // Every optimal strategy here has the friction bound on (eq 9), also in
+                    // the fallback (a wheel with non-finite inputs gets a zero limit).
                     for i in 0..4 {
                         let stiffness = if i < 2 { 55_000.0 } else { 47_500.0 };
                         let limit = friction_torque_limit(s.mu[i], s.fz[i], s.alpha[i], stiffness, 0.3);

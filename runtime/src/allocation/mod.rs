@@ -640,7 +640,7 @@ fn least_squares(a: &[[f64; WHEELS]; 6], free: &[bool; WHEELS], d: &[f64; 6]) ->
 }
 
 /// Equal split (the `Equal` allocation): `T_i = F_x,des · R / 4`, clamped to each wheel's
-/// motor envelope. Also the safe fallback's torques.
+/// motor envelope.
 pub fn equal_split(
     fx_des: f64,
     motor: &MotorEnvelope,
@@ -657,6 +657,28 @@ pub fn equal_split(
     for i in 0..WHEELS {
         let limit = motor.torque_limit(omega[i]);
         torque[i] = clamp(share, -limit, limit);
+    }
+    torque
+}
+
+/// The safe fallback's torques: the equal split of `fx_des` (0 if it is not finite) clamped to
+/// each wheel's bounds from [`wheel_bounds`] with the motor envelope always on. A wheel whose
+/// inputs are not finite gets a zero bound, hence zero torque.
+pub fn fallback_torques(fx_des: f64, config: &BoundsConfig, wheels: &WheelInputs) -> [f64; WHEELS] {
+    let config = BoundsConfig {
+        motor_bound: true,
+        ..*config
+    };
+    let (lower, upper) = wheel_bounds(&config, wheels);
+    let share = if fx_des.is_finite() {
+        fx_des * config.wheel_radius / 4.0
+    } else {
+        0.0
+    };
+    let share = if share.is_finite() { share } else { 0.0 };
+    let mut torque = [0.0; WHEELS];
+    for i in 0..WHEELS {
+        torque[i] = clamp(share, lower[i], upper[i]);
     }
     torque
 }

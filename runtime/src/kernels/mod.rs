@@ -15,7 +15,7 @@
 //! | 3 speed PID | [`pid::Pid`] state + [`pid::PidGains`], `Pid::step(&gains, error, dt)` |
 //! | 4 fuzzy | [`fuzzy::FuzzySystem`] (flat slices of [`fuzzy::MembershipFn`], [`fuzzy::Scaling`], `u16` rule indices), [`fuzzy::evaluate`]`(&system, &inputs, &mut activation)` |
 //! | 4 fuzzy-PID | [`pid::DerivativeFilter::update`] → Δk systems → [`pid::tuned_gains`] → [`pid::Integrator::update`] → [`pid::pid_output`] |
-//! | 5 allocation | [`crate::allocation`]: [`crate::allocation::effectiveness`], [`crate::allocation::wheel_bounds`], [`crate::allocation::workload_weights`], [`crate::allocation::cost_weights`], [`crate::allocation::solve_active_set`] with [`crate::allocation::ActiveSetState`]; [`crate::allocation::equal_split`] for `Equal` and for the safe fallback |
+//! | 5 allocation | [`crate::allocation`]: [`crate::allocation::effectiveness`], [`crate::allocation::wheel_bounds`], [`crate::allocation::workload_weights`], [`crate::allocation::cost_weights`], [`crate::allocation::solve_active_set`] with [`crate::allocation::ActiveSetState`]; [`crate::allocation::equal_split`] for `Equal`; [`crate::allocation::fallback_torques`] for the safe fallback |
 //!
 //! The stage order, the fallback rule and the state update rule are those of
 //! `yawc_runtime::interp` (its module docs are the step-by-step recipe generated code follows).
