@@ -702,6 +702,39 @@ mod tests {
     }
 
     #[test]
+    fn fallback_respects_motor_and_friction_bounds() {
+        let config = BoundsConfig {
+            motor: MotorEnvelope {
+                peak_torque: 340.0,
+                peak_power: 28_000.0,
+                max_speed: 125.66,
+            },
+            motor_bound: false,
+            friction_bound: true,
+            tyre_stiffness: [55_000.0, 55_000.0, 47_500.0, 47_500.0],
+            wheel_radius: 0.3,
+        };
+        let wheels = WheelInputs {
+            fz: [4000.0, 4000.0, 3000.0, 3000.0],
+            mu: [0.05, 0.8, 0.8, f64::NAN],
+            omega: [50.0, 50.0, 50.0, 50.0],
+            alpha: [0.0; WHEELS],
+        };
+        let torque = fallback_torques(4500.0, &config, &wheels);
+        // Share 337.5 N·m; wheel 0 can carry 0.05 · 4000 · 0.3 = 60 N·m; wheel 3 has no μ.
+        assert_eq!(torque, [60.0, 337.5, 337.5, 0.0]);
+        assert_eq!(fallback_torques(f64::NAN, &config, &wheels), [0.0; WHEELS]);
+        let without_friction = BoundsConfig {
+            friction_bound: false,
+            ..config
+        };
+        assert_eq!(
+            fallback_torques(4500.0, &without_friction, &wheels),
+            [337.5; WHEELS]
+        );
+    }
+
+    #[test]
     fn lateral_force_is_linear_then_saturates() {
         let (mu, fz, k) = (0.8, 4000.0, 45_000.0);
         let small = lateral_force_estimate(mu, fz, 1e-4, k);
