@@ -185,3 +185,36 @@ fn errors_exit_1_with_a_message() {
     assert!(text(&missing.stderr).contains("cannot read"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn generated_engine_matches_the_interpreter() {
+    let files = strategies();
+    let interp = yawc(&["--scenario", "dlc-mu-split", "--json"], &files);
+    let generated = yawc(
+        &[
+            "--scenario",
+            "dlc-mu-split",
+            "--json",
+            "--engine",
+            "generated",
+        ],
+        &files,
+    );
+    assert!(generated.status.success(), "{}", text(&generated.stderr));
+    assert_eq!(text(&interp.stdout), text(&generated.stdout));
+
+    // A file whose bytes differ from every compiled-in strategy has no generated controller.
+    let dir = std::env::temp_dir().join(format!("yawc-cli-sim-gen-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let edited = dir.join("edited.yaw");
+    let mut source = std::fs::read_to_string(&files[0]).unwrap();
+    source.push_str("\n# an edit the compiled-in copy does not have\n");
+    std::fs::write(&edited, source).unwrap();
+    let output = yawc(
+        &["--scenario", "dlc-dry", "--engine", "generated"],
+        &[edited],
+    );
+    assert_eq!(output.status.code(), Some(1));
+    assert!(text(&output.stderr).contains("no compiled-in controller for"));
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,7 +1,9 @@
 //! `yawc sim FILE... --scenario NAME`: simulate strategies side by side.
 //!
 //! Every file is compiled first (all diagnostics are rendered before anything runs), then each
-//! strategy drives the built-in scenario from rest to finish. Output: a metrics table with one
+//! strategy drives the built-in scenario from rest to finish, through the interpreter or, with
+//! `--engine generated`, through the controller generated from the same text and compiled into
+//! this binary (looked up by the SHA-256 of the file's bytes). Output: a metrics table with one
 //! column per strategy on stdout (or, with `--json`, DESIGN.md's
 //! `{"scenario": NAME, "results": [{"strategy": NAME, "metrics": {...}}]}`); with `--out DIR`,
 //! one CSV time series per strategy, `metrics.json`, and SVG plots with all strategies
@@ -193,15 +195,25 @@ fn compile_all(files: &[PathBuf]) -> Result<Vec<Entry>, String> {
 fn controller(entry: &Entry, engine: Engine) -> Result<Box<dyn Controller>, String> {
     match engine {
         Engine::Interpreter => Ok(Box::new(Interpreter::new(&entry.strategy))),
-        Engine::Generated => {
-            // The generated crate has no lookup by source hash yet; the hash is what it will
-            // be keyed by.
-            let _ = &entry.source_hash;
-            Err(format!(
-                "no compiled-in controller for {}",
-                entry.file.display()
-            ))
-        }
+        Engine::Generated => match yawc_strategies::by_source_hash(&entry.source_hash) {
+            Some(constructor) => Ok(constructor()),
+            None => Err(format!(
+                "no compiled-in controller for {}; the generated engine runs only the strategies \
+                 compiled into this binary (yawc-strategies), byte for byte: {}",
+                entry.file.display(),
+                compiled_names()
+            )),
+        },
+    }
+}
+
+/// The strategies compiled into this binary, for the error message.
+fn compiled_names() -> String {
+    let names: Vec<&str> = yawc_strategies::compiled().map(|c| c.name).collect();
+    if names.is_empty() {
+        "none".to_string()
+    } else {
+        names.join(", ")
     }
 }
 
