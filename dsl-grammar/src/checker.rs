@@ -11,6 +11,11 @@ use crate::diagnostics::{did_you_mean, Diagnostic};
 use crate::ir::{self, Expr, Func, Signal, WheelSignal};
 use crate::units::{parse_unit, Dim};
 
+/// Most expression nodes lowered in one file (lets count at every use).
+const MAX_LOWERED_NODES: usize = 1_000_000;
+/// Deepest IR expression produced (after inlining lets); keeps every later recursive pass safe.
+pub const MAX_IR_DEPTH: usize = 128;
+
 /// Standard gravity used for the constant `g` (m/s²).
 pub const GRAVITY: f64 = 9.81;
 
@@ -154,6 +159,11 @@ struct Checker<'a> {
     lets: HashMap<&'a str, &'a ast::Let>,
     let_stack: Vec<&'a str>,
     reported_cycles: HashSet<Vec<String>>,
+    /// Expression nodes left to lower; bounds the work of inlining `let`s.
+    budget: usize,
+    /// Current depth of the lowered expression, bounded by [`MAX_IR_DEPTH`].
+    depth: usize,
+    depth_reported: bool,
     schedules: HashMap<&'a str, ScheduleInfo>,
     fuzzy: HashMap<&'a str, FuzzyInfo>,
 }
@@ -174,6 +184,9 @@ pub fn check_file(file: &ast::File) -> Result<ir::Strategy, Vec<Diagnostic>> {
         lets: HashMap::new(),
         let_stack: Vec::new(),
         reported_cycles: HashSet::new(),
+        budget: MAX_LOWERED_NODES,
+        depth: 0,
+        depth_reported: false,
         schedules: HashMap::new(),
         fuzzy: HashMap::new(),
     };
@@ -193,22 +206,38 @@ impl<'a> Checker<'a> {
     fn file(&mut self, file: &'a ast::File) -> Option<ir::Strategy> {
         // Pass 1: names of lets, schedules and fuzzy blocks; single items.
         let mut names: HashMap<&str, (Span, &'static str)> = HashMap::new();
-        let mut vehicle: Option<&ast::Block> = None;
-        let mut reference: Option<&ast::Reference> = None;
-        let mut estimate: Option<&ast::Estimate> = None;
-        let mut allocate: Option<&ast::Allocate> = None;
-        let mut speed: Option<&ast::Controller> = None;
-        let mut yaw: Option<&ast::Controller> = None;
+        let mut vehicle: Option<(&ast::Block, Span)> = None;
+        let mut reference: Option<(&ast::Reference, Span)> = None;
+        let mut estimate: Option<(&ast::Estimate, Span)> = None;
+        let mut allocate: Option<(&ast::Allocate, Span)> = None;
+        let mut speed: Option<(&ast::Controller, Span)> = None;
+        let mut yaw: Option<(&ast::Controller, Span)> = None;
         let mut fuzzy_spans: HashMap<&str, Span> = HashMap::new();
         for item in &file.items {
             match item {
-                ast::Item::Vehicle(b) => self.single(&mut vehicle, b, b.span, "vehicle"),
-                ast::Item::Reference(x) => self.single(&mut reference, x, x.span, "reference"),
-                ast::Item::Estimate(x) => self.single(&mut estimate, x, x.span, "estimate"),
-                ast::Item::Allocate(x) => self.single(&mut allocate, x, x.span, "allocate"),
+                ast::Item::Vehicle(b) => {
+                    self.single(&mut vehicle, b, b.span, "vehicle", "`vehicle` block")
+                }
+                ast::Item::Reference(x) => {
+                    self.single(&mut reference, x, x.span, "reference", "`reference` block")
+                }
+                ast::Item::Estimate(x) => {
+                    self.single(&mut estimate, x, x.span, "estimate", "`estimate`")
+                }
+                ast::Item::Allocate(x) => {
+                    self.single(&mut allocate, x, x.span, "allocate", "`allocate` block")
+                }
                 ast::Item::Controller(x) => match x.stage.name.as_str() {
-                    "speed" => self.single(&mut speed, x, x.span, x.kind.keyword()),
-                    "yaw_moment" => self.single(&mut yaw, x, x.span, x.kind.keyword()),
+                    "speed" => {
+                        self.single(&mut speed, x, x.span, x.kind.keyword(), "speed controller")
+                    }
+                    "yaw_moment" => self.single(
+                        &mut yaw,
+                        x,
+                        x.span,
+                        x.kind.keyword(),
+                        "yaw-moment controller",
+                    ),
                     other => {
                         let hint = did_you_mean(other, ["speed", "yaw_moment"])
                             .unwrap_or_else(|| "controllers are `pid speed { .. }` and `fuzzy_pid yaw_moment { .. }`".into());
@@ -244,6 +273,13 @@ impl<'a> Checker<'a> {
                 }
             }
         }
+
+        let vehicle = vehicle.map(|x| x.0);
+        let reference = reference.map(|x| x.0);
+        let estimate = estimate.map(|x| x.0);
+        let allocate = allocate.map(|x| x.0);
+        let speed = speed.map(|x| x.0);
+        let yaw = yaw.map(|x| x.0);
 
         // Pass 2: schedules (constants only), so expressions anywhere can call them.
         let mut schedules = Vec::new();
@@ -370,17 +406,24 @@ impl<'a> Checker<'a> {
         })
     }
 
-    fn single<T>(&mut self, slot: &mut Option<&'a T>, x: &'a T, span: Span, what: &str) {
-        if slot.is_some() {
+    /// Record an item a strategy has at most once; `keyword` starts the item's text.
+    fn single<T>(
+        &mut self,
+        slot: &mut Option<(&'a T, Span)>,
+        x: &'a T,
+        span: Span,
+        keyword: &str,
+        what: &str,
+    ) {
+        if let Some((_, first)) = slot {
             self.err(
-                Diagnostic::new(head(span, what), format!("duplicate `{what}` block"))
+                Diagnostic::new(head(span, keyword), format!("duplicate {what}"))
                     .with_label("defined again here")
-                    .with_hint(format!(
-                        "a strategy has at most one `{what}` block; merge them"
-                    )),
+                    .with_secondary(head(*first, keyword), "first defined here")
+                    .with_hint(format!("a strategy has at most one {what}; merge them")),
             );
         } else {
-            *slot = Some(x);
+            *slot = Some((x, span));
         }
     }
 
@@ -441,16 +484,48 @@ impl<'a> Checker<'a> {
 
     /// Lower an expression evaluated in `stage`; on error, a diagnostic and `Const(0)`/`Any`.
     fn expr(&mut self, e: &'a ast::Expr, stage: Stage) -> (Expr, Dim) {
+        if self.budget == 0 {
+            return (Expr::Const(0.0), Dim::Any);
+        }
+        self.budget -= 1;
+        if self.budget == 0 {
+            self.err(
+                Diagnostic::new(r(e.span), "strategy too large after inlining `let` definitions")
+                    .with_label("checking stopped here")
+                    .with_hint(format!(
+                        "the expressions of a strategy may hold at most {MAX_LOWERED_NODES} nodes once lets are inlined"
+                    )),
+            );
+            return (Expr::Const(0.0), Dim::Any);
+        }
+        if self.depth >= MAX_IR_DEPTH {
+            if !self.depth_reported {
+                self.depth_reported = true;
+                self.err(
+                    Diagnostic::new(
+                        r(e.span),
+                        "expression too deep after inlining `let` definitions",
+                    )
+                    .with_label(format!("more than {MAX_IR_DEPTH} levels deep here"))
+                    .with_hint("lets that use lets that use lets...: flatten the chain"),
+                );
+            }
+            return (Expr::Const(0.0), Dim::Any);
+        }
+        self.depth += 1;
+        let out = self.expr_inner(e, stage);
+        self.depth -= 1;
+        out
+    }
+
+    fn expr_inner(&mut self, e: &'a ast::Expr, stage: Stage) -> (Expr, Dim) {
         match &e.kind {
             ExprKind::Number { value, unit, .. } => match unit {
                 None => (Expr::Const(*value), Dim::Any),
                 Some(u) => match parse_unit(&u.text) {
                     Some((f, d)) => (Expr::Const(value * f), d),
                     None => {
-                        self.err(
-                            Diagnostic::new(r(u.span), format!("unknown unit `{}`", u.text))
-                                .with_label("not a unit"),
-                        );
+                        self.unknown_unit(u);
                         (Expr::Const(*value), Dim::Any)
                     }
                 },
@@ -533,6 +608,20 @@ impl<'a> Checker<'a> {
         }
     }
 
+    fn unknown_unit(&mut self, u: &ast::Unit) {
+        let hint = did_you_mean(&u.text, crate::units::UNIT_NAMES).unwrap_or_else(|| {
+            format!(
+                "units are {}, combined without spaces like `N*m` or `kN/rad`",
+                crate::units::UNIT_NAMES.join(", ")
+            )
+        });
+        self.err(
+            Diagnostic::new(r(u.span), format!("unknown unit `{}`", u.text))
+                .with_label("not a unit")
+                .with_hint(hint),
+        );
+    }
+
     fn not_constant(&mut self, span: Span, what: &str) {
         self.err(
             Diagnostic::new(r(span), format!("`{what}` is not a constant"))
@@ -560,7 +649,7 @@ impl<'a> Checker<'a> {
                         "subtract"
                     };
                     self.err(
-                        Diagnostic::new(r(span), format!("cannot {verb} {db} and {da}"))
+                        Diagnostic::new(r(span), format!("cannot {verb} {da} and {db}"))
                             .with_label("the two sides have different dimensions")
                             .with_secondary(r(a.span), format!("this is in {da}"))
                             .with_secondary(r(b.span), format!("this is in {db}"))
@@ -1669,10 +1758,7 @@ impl<'a> Checker<'a> {
             Some(u) => match parse_unit(&u.text) {
                 Some(x) => Some((x, u.span)),
                 None => {
-                    self.err(
-                        Diagnostic::new(r(u.span), format!("unknown unit `{}`", u.text))
-                            .with_label("not a unit"),
-                    );
+                    self.unknown_unit(u);
                     return None;
                 }
             },
@@ -2124,7 +2210,7 @@ impl<'a> Checker<'a> {
                     None
                 }
             };
-            if row.cells.len() != t.header.len() {
+            if row.cells.len() != t.header.len() && t.header.len() == col_in.terms.len() {
                 let what = if row.cells.len() < t.header.len() {
                     "a hole"
                 } else {
@@ -2207,6 +2293,10 @@ impl<'a> Checker<'a> {
     }
 
     fn unknown_term(&mut self, id: &ast::Ident, var: &str, terms: &[ir::Term]) {
+        if terms.is_empty() {
+            // The variable has no terms at all, which is reported once already.
+            return;
+        }
         let hint =
             did_you_mean(&id.name, terms.iter().map(|t| t.name.as_str())).unwrap_or_else(|| {
                 format!(
@@ -2772,23 +2862,36 @@ impl<'a> Checker<'a> {
                 }
                 if let ExprKind::Call { func, args } = &inner.kind {
                     if let Some(info) = self.schedules.get(func.name.as_str()) {
-                        if info.width == 2 {
-                            let a = self.schedule_call(
-                                func,
-                                args,
-                                inner.span,
-                                Stage::Allocation,
-                                Some((0, inner.span)),
-                            )?;
-                            let b = self.schedule_call(
-                                func,
-                                args,
-                                inner.span,
-                                Stage::Allocation,
-                                Some((1, inner.span)),
-                            )?;
-                            return Some([a.0, b.0]);
+                        if info.width != 2 {
+                            let width = info.width;
+                            self.err(
+                                Diagnostic::new(
+                                    r(inner.span),
+                                    format!(
+                                        "`demand_weight` needs 2 components, `{}` has {width}",
+                                        func.name
+                                    ),
+                                )
+                                .with_label("W_v is the diagonal for [fx_des, mz_des]")
+                                .with_hint("use a schedule whose values are `[w_fx, w_mz]`"),
+                            );
+                            return None;
                         }
+                        let a = self.schedule_call(
+                            func,
+                            args,
+                            inner.span,
+                            Stage::Allocation,
+                            Some((0, inner.span)),
+                        )?;
+                        let b = self.schedule_call(
+                            func,
+                            args,
+                            inner.span,
+                            Stage::Allocation,
+                            Some((1, inner.span)),
+                        )?;
+                        return Some([a.0, b.0]);
                     }
                 }
                 self.expr(x, Stage::Allocation);

@@ -215,6 +215,18 @@ fn line_text<'a>(source: &'a str, index: &LineIndex, line: usize) -> &'a str {
     source[start..end].trim_end_matches('\r')
 }
 
+/// A source line as shown: tabs as four spaces, other control characters as U+FFFD (one
+/// column each, so carets stay aligned).
+fn shown_line(text: &str) -> String {
+    text.chars()
+        .map(|c| match c {
+            '\t' => "    ".to_string(),
+            c if c.is_control() => '\u{FFFD}'.to_string(),
+            c => c.to_string(),
+        })
+        .collect()
+}
+
 /// Display width of `text` (tabs are 4 columns, every other char 1).
 fn width(text: &str) -> usize {
     text.chars().map(|c| if c == '\t' { 4 } else { 1 }).sum()
@@ -257,11 +269,7 @@ fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index:
                 out.push_str(&format!("{pad} |\n"));
             }
             let t = line_text(source, index, ln);
-            out.push_str(&format!(
-                "{:>gutter$} | {}\n",
-                ln + 1,
-                t.replace('\t', "    ")
-            ));
+            out.push_str(&format!("{:>gutter$} | {}\n", ln + 1, shown_line(t)));
         }
         let ls = index.starts[ln];
         let t = line_text(source, index, ln);

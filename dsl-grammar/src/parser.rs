@@ -19,7 +19,7 @@ struct YawParser;
 /// Deepest nesting of `(`, `[` and `{` accepted.
 pub const MAX_NESTING: usize = 32;
 /// Deepest expression tree accepted (operators in one chain count one level each).
-pub const MAX_EXPR_DEPTH: usize = 200;
+pub const MAX_EXPR_DEPTH: usize = 100;
 
 /// Parse a whole file; the first syntax error stops parsing.
 pub fn parse(source: &str) -> Result<File, Diagnostics> {
@@ -109,6 +109,8 @@ fn syntax_error(source: &str, e: pest::error::Error<Rule>) -> Diagnostics {
     };
     let found_text = if found.is_empty() {
         "end of file".to_string()
+    } else if found.chars().any(|c| c.is_control()) {
+        format!("`{}`", found.escape_default())
     } else {
         format!("`{found}`")
     };
@@ -172,10 +174,42 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
             "units are kg, m, km, cm, mm, s, ms, h, rad, mrad, deg, rpm, Hz, N, kN, W, kW, J, kJ, combined without spaces like `N*m` or `kN/rad`".into(),
         );
     }
-    if expected.contains(&"`,`") && found != "," {
-        return Some("separate schedule entries with `,`".into());
+    if found.is_empty() && open_brackets(source) > 0 {
+        return Some("the file ends inside a block or bracket: is a `}` or `)` missing?".into());
+    }
+    if expected.contains(&"an operator") && found.starts_with(|c: char| c.is_ascii_digit()) {
+        return Some(
+            "two values in a row: separate schedule entries with `,` and statements with a newline or `;`"
+                .into(),
+        );
     }
     None
+}
+
+/// How many `(`, `[`, `{` are still open at the end of the text (strings and comments skipped).
+fn open_brackets(source: &str) -> usize {
+    let b = source.as_bytes();
+    let (mut depth, mut i) = (0usize, 0);
+    while i < b.len() {
+        match b[i] {
+            b'#' => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            b'"' => {
+                i += 1;
+                while i < b.len() && b[i] != b'"' && b[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            b'(' | b'[' | b'{' => depth += 1,
+            b')' | b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        i += 1;
+    }
+    depth
 }
 
 fn join_or(items: &[&str]) -> String {
@@ -209,21 +243,21 @@ fn describe(rule: Rule) -> Option<&'static str> {
         Rule::string => "a quoted string",
         Rule::number | Rule::quantity => "a number",
         Rule::integer => "an integer",
-        Rule::unit | Rule::unit_factor | Rule::unit_name => "a unit",
+        Rule::unit | Rule::unit_factor | Rule::unit_name | Rule::bad_unit | Rule::range_unit => {
+            "a unit"
+        }
         Rule::expr
         | Rule::term
         | Rule::unary
         | Rule::power
         | Rule::postfix
-        | Rule::call
-        | Rule::wheel_ref
+        | Rule::path
         | Rule::paren
         | Rule::exponent => "an expression",
+        Rule::call_args => "`(`",
+        Rule::wheel_ref => "`.`",
         Rule::neg => "`-`",
-        Rule::add_op => "`+` or `-`",
-        Rule::mul_op => "`*` or `/`",
-        Rule::pow_op => "`^`",
-        Rule::index => "`[`",
+        Rule::add_op | Rule::mul_op | Rule::pow_op => "an operator",
         Rule::value | Rule::vector => "a value",
         Rule::range => "a range `[lo, hi]`",
         Rule::block => "`{`",
@@ -291,13 +325,96 @@ fn describe(rule: Rule) -> Option<&'static str> {
     })
 }
 
+/// The span of a pair without the whitespace and comments pest skipped after its last token
+/// (`a ~ b?` skips whitespace before trying `b`, even when `b` is absent).
 fn span_of(p: &Pair<Rule>) -> Span {
     let s = p.as_span();
-    Span::new(s.start(), s.end())
+    Span::new(s.start(), s.start() + trimmed_len(s.as_str()))
+}
+
+fn trimmed_len(text: &str) -> usize {
+    let mut t = text.trim_end();
+    loop {
+        let line_start = t.rfind('\n').map(|i| i + 1).unwrap_or(0);
+        match comment_start(&t[line_start..]) {
+            Some(c) => t = t[..line_start + c].trim_end(),
+            None => return t.len(),
+        }
+    }
+}
+
+/// Byte offset of a `#` comment in one line, skipping strings.
+fn comment_start(line: &str) -> Option<usize> {
+    let b = line.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        match b[i] {
+            b'"' => {
+                i += 1;
+                while i < b.len() && b[i] != b'"' {
+                    if b[i] == b'\\' {
+                        i += 1;
+                    }
+                    i += 1;
+                }
+            }
+            b'#' => return Some(i),
+            _ => {}
+        }
+        i += 1;
+    }
+    None
 }
 
 fn is_keyword(rule: Rule) -> bool {
-    format!("{rule:?}").starts_with("kw_")
+    matches!(
+        rule,
+        Rule::kw_strategy
+            | Rule::kw_vehicle
+            | Rule::kw_reference
+            | Rule::kw_limit
+            | Rule::kw_estimate
+            | Rule::kw_let
+            | Rule::kw_schedule
+            | Rule::kw_fuzzy
+            | Rule::kw_input
+            | Rule::kw_output
+            | Rule::kw_over
+            | Rule::kw_universe
+            | Rule::kw_terms
+            | Rule::kw_uniform
+            | Rule::kw_and
+            | Rule::kw_implication
+            | Rule::kw_aggregation
+            | Rule::kw_defuzzifier
+            | Rule::kw_resolution
+            | Rule::kw_rules
+            | Rule::kw_if
+            | Rule::kw_then
+            | Rule::kw_is
+            | Rule::kw_fuzzy_pid
+            | Rule::kw_pid
+            | Rule::kw_allocate
+            | Rule::kw_equal
+            | Rule::kw_optimal
+            | Rule::kw_weights
+            | Rule::kw_workload
+            | Rule::kw_floor
+            | Rule::kw_friction_in_cost
+            | Rule::kw_on
+            | Rule::kw_off
+            | Rule::kw_demand_weight
+            | Rule::kw_xi
+            | Rule::kw_bounds
+            | Rule::kw_none
+            | Rule::kw_motor
+            | Rule::kw_friction
+            | Rule::kw_solver
+            | Rule::kw_active_set
+            | Rule::kw_max_iterations
+            | Rule::kw_clarabel
+            | Rule::kw_power_limit
+    )
 }
 
 /// The children of a pair without the keyword tokens.
@@ -494,7 +611,10 @@ impl Builder {
         let mut inner = p.into_inner();
         let lo = self.expr(inner.next().expect("lo"));
         let hi = self.expr(inner.next().expect("hi"));
-        let unit = inner.next().map(|u| unit(&u));
+        let unit = inner
+            .next()
+            .and_then(|u| u.into_inner().next())
+            .map(|u| unit(&u));
         RangeLit { lo, hi, unit, span }
     }
 
@@ -895,19 +1015,24 @@ impl Builder {
                 let unit = inner.next().map(|u| unit(&u));
                 ExprKind::Number { value, text, unit }
             }
-            Rule::call => {
+            Rule::path => {
                 let mut inner = p.into_inner();
-                let func = ident(&inner.next().expect("function"));
-                let args = inner.map(|a| self.expr(a)).collect();
-                ExprKind::Call { func, args }
+                let name = ident(&inner.next().expect("name"));
+                match inner.next() {
+                    None => ExprKind::Name(name),
+                    Some(suffix) if suffix.as_rule() == Rule::call_args => {
+                        let args = suffix.into_inner().map(|a| self.expr(a)).collect();
+                        ExprKind::Call { func: name, args }
+                    }
+                    Some(suffix) => {
+                        let wheel = ident(&suffix.into_inner().next().expect("wheel"));
+                        ExprKind::Wheel {
+                            signal: name,
+                            wheel,
+                        }
+                    }
+                }
             }
-            Rule::wheel_ref => {
-                let mut inner = p.into_inner();
-                let signal = ident(&inner.next().expect("signal"));
-                let wheel = ident(&inner.next().expect("wheel"));
-                ExprKind::Wheel { signal, wheel }
-            }
-            Rule::ident => ExprKind::Name(ident(&p)),
             Rule::paren => {
                 let e = self.expr(p.into_inner().next().expect("expr"));
                 ExprKind::Paren(Box::new(e))

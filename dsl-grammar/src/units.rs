@@ -130,6 +130,12 @@ impl fmt::Display for Dim {
     }
 }
 
+/// Every unit name the language knows (the grammar's `unit_name`).
+pub const UNIT_NAMES: [&str; 19] = [
+    "kg", "m", "km", "cm", "mm", "s", "ms", "h", "rad", "mrad", "deg", "rpm", "Hz", "N", "kN", "W",
+    "kW", "J", "kJ",
+];
+
 /// One unit name: SI factor and dimension.
 fn base_unit(name: &str) -> Option<(f64, [i8; 3])> {
     use std::f64::consts::PI;

@@ -1,0 +1,106 @@
+//! Hostile inputs from the issue: empty, not UTF-8, binary, 1 MB, 20,000 nested parentheses,
+//! long operator and `let` chains. Each gets diagnostics (never a panic or a stack overflow).
+
+mod dsl_support;
+
+fn messages(src: &str) -> Vec<String> {
+    match yawc_dsl::compile(src) {
+        Ok(_) => Vec::new(),
+        Err(d) => d.iter().map(|d| d.message.clone()).collect(),
+    }
+}
+
+#[test]
+fn empty_file_is_a_located_diagnostic() {
+    let d = yawc_dsl::compile("").unwrap_err();
+    let text = d.render("empty.yaw", "");
+    assert!(text.contains("--> empty.yaw:1:1"), "{text}");
+    assert!(text.contains("expected `strategy`"), "{text}");
+}
+
+#[test]
+fn invalid_utf8_is_reported_at_the_first_bad_byte() {
+    let bytes = b"strategy x \"caf\xe9\"\n";
+    let d = yawc_dsl::source_from_bytes(bytes).unwrap_err();
+    assert_eq!(d.as_slice()[0].span, 15..16);
+    assert!(d.as_slice()[0].message.contains("UTF-8"));
+}
+
+#[test]
+fn binary_garbage_is_a_syntax_error() {
+    let bytes: Vec<u8> = (0..4096u32)
+        .map(|i| (i.wrapping_mul(2654435761) >> 13) as u8)
+        .collect();
+    let src = String::from_utf8_lossy(&bytes);
+    assert!(!messages(&src).is_empty());
+}
+
+#[test]
+fn twenty_thousand_nested_parentheses_are_bounded_before_pest() {
+    let src = format!(
+        "strategy x \"\"\nlet a = {}1{}\n",
+        "(".repeat(20_000),
+        ")".repeat(20_000)
+    );
+    let m = messages(&src);
+    assert_eq!(m, vec!["brackets nested too deeply".to_string()]);
+}
+
+#[test]
+fn nesting_just_inside_the_bound_parses_on_a_small_stack() {
+    // 30 levels of brackets (the bound is 32) inside a block, on a thread with a 1 MiB stack.
+    let src = format!(
+        "strategy x \"\"\nlet a = {}vx{}\n",
+        "(".repeat(30),
+        ")".repeat(30)
+    );
+    let handle = std::thread::Builder::new()
+        .stack_size(1 << 20)
+        .spawn(move || yawc_dsl::parse(&src).is_ok())
+        .expect("thread");
+    assert!(handle.join().expect("no stack overflow"));
+}
+
+#[test]
+fn a_megabyte_of_operators_is_a_diagnostic() {
+    let src = format!("strategy x \"\"\nlet a = 1{}\n", " + 1".repeat(250_000));
+    assert!(src.len() > 1_000_000);
+    let m = messages(&src);
+    assert_eq!(m, vec!["expression too deeply nested".to_string()]);
+    let src = format!("strategy x \"\"\nlet a = {}1\n", "-".repeat(1_000_000));
+    assert_eq!(
+        messages(&src),
+        vec!["expression too deeply nested".to_string()]
+    );
+}
+
+#[test]
+fn a_megabyte_of_definitions_is_checked_without_overflow() {
+    // A chain of lets, each using the one before: deep once inlined.
+    let mut src = String::from("strategy x \"\"\nlet a0 = 1\n");
+    let mut i = 1;
+    while src.len() < 1_000_000 {
+        src.push_str(&format!("let a{i} = a{} + 1\n", i - 1));
+        i += 1;
+    }
+    let m = messages(&src);
+    assert!(
+        m.iter()
+            .any(|m| m == "expression too deep after inlining `let` definitions"),
+        "{m:?}"
+    );
+}
+
+#[test]
+fn exponential_let_doubling_is_cut_off() {
+    let mut src = String::from("strategy x \"\"\nlet a0 = vx\n");
+    for i in 1..60 {
+        src.push_str(&format!("let a{i} = a{} + a{}\n", i - 1, i - 1));
+    }
+    let m = messages(&src);
+    assert!(
+        m.iter()
+            .any(|m| m.starts_with("strategy too large after inlining")),
+        "{m:?}"
+    );
+}

@@ -1,0 +1,78 @@
+//! The formatter round trip over every fixture and strategy: `parse(fmt(x)) == parse(x)`
+//! (syntax trees compare without spans), `fmt(fmt(x)) == fmt(x)`, and for valid files the IR
+//! of the formatted text equals the IR of the original.
+
+mod dsl_support;
+
+use dsl_support::{display_name, yaw_files};
+
+fn every_text_file() -> Vec<std::path::PathBuf> {
+    let mut files = yaw_files("strategies");
+    files.extend(yaw_files("tests/fixtures/ok"));
+    files.extend(yaw_files("tests/fixtures/err"));
+    files
+}
+
+#[test]
+fn formatting_preserves_meaning_and_is_idempotent() {
+    let mut formatted_count = 0;
+    for path in every_text_file() {
+        let name = display_name(&path);
+        let bytes = std::fs::read(&path).expect("readable");
+        let Ok(src) = std::str::from_utf8(&bytes) else {
+            continue;
+        };
+        let Ok(ast) = yawc_dsl::parse(src) else {
+            // Files with syntax errors cannot be formatted, and say so.
+            assert!(yawc_dsl::format(src).is_err(), "{name}");
+            continue;
+        };
+        let once = yawc_dsl::format(src).unwrap_or_else(|d| panic!("{name}: {d}"));
+        let reparsed = yawc_dsl::parse(&once).unwrap_or_else(|d| {
+            panic!(
+                "{name}: formatted text does not parse:\n{}",
+                d.render(&name, &once)
+            )
+        });
+        assert_eq!(reparsed, ast, "{name}: formatting changed the syntax tree");
+        let twice = yawc_dsl::format(&once).expect("formatted text formats");
+        assert_eq!(twice, once, "{name}: formatting is not idempotent");
+        match (yawc_dsl::compile(src), yawc_dsl::compile(&once)) {
+            (Ok(a), Ok(b)) => assert_eq!(a, b, "{name}: formatting changed the IR"),
+            (Err(a), Err(b)) => assert_eq!(
+                a.iter().map(|d| d.message.clone()).collect::<Vec<_>>(),
+                b.iter().map(|d| d.message.clone()).collect::<Vec<_>>(),
+                "{name}: formatting changed the diagnostics"
+            ),
+            (a, b) => panic!(
+                "{name}: valid before formatting: {}, after: {}",
+                a.is_ok(),
+                b.is_ok()
+            ),
+        }
+        formatted_count += 1;
+    }
+    assert!(
+        formatted_count >= 10,
+        "only {formatted_count} files were formatted"
+    );
+}
+
+#[test]
+fn the_strategies_are_in_canonical_layout() {
+    for path in yaw_files("strategies") {
+        let src = std::fs::read_to_string(&path).expect("readable");
+        let formatted = yawc_dsl::format(&src).expect("strategies parse");
+        assert_eq!(formatted, src, "{} is not formatted", display_name(&path));
+    }
+}
+
+#[test]
+fn comments_survive_formatting_in_place() {
+    let src = "# file comment\nstrategy x \"d\"   # header\n\n\n# before vehicle\nvehicle {  # opening\n  mass 1 kg   # trailing\n\n  # own line\n  track 1.5 m\n  # before close\n}  # after close\n# at the end\n";
+    let out = yawc_dsl::format(src).unwrap();
+    assert_eq!(
+        out,
+        "# file comment\nstrategy x \"d\"  # header\n\n# before vehicle\nvehicle {  # opening\n    mass  1 kg  # trailing\n\n    # own line\n    track 1.5 m\n    # before close\n}  # after close\n# at the end\n"
+    );
+}
