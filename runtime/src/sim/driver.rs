@@ -73,6 +73,10 @@ pub struct Driver {
     pub delta_f: f64,
     /// Lateral offset of the centre line from the preview point (m), for the trace.
     pub preview_error: f64,
+    /// `1 − exp(−dt / τ_d)` for the period and lag it was computed for.
+    blend: f64,
+    blend_period: f64,
+    blend_lag: f64,
 }
 
 impl Driver {
@@ -97,11 +101,16 @@ impl Driver {
                 let curvature = 2.0 * error / (distance * distance);
                 let target = (curvature * p.wheelbase * (1.0 + p.stability_factor * speed * speed))
                     .clamp(-p.max_steer, p.max_steer);
-                let lagged = if p.steer_lag > 0.0 {
-                    (target - self.delta_f) * (1.0 - libm::exp(-dt / p.steer_lag))
-                } else {
-                    target - self.delta_f
-                };
+                if dt != self.blend_period || p.steer_lag != self.blend_lag {
+                    self.blend = if p.steer_lag > 0.0 {
+                        1.0 - libm::exp(-dt / p.steer_lag)
+                    } else {
+                        1.0
+                    };
+                    self.blend_period = dt;
+                    self.blend_lag = p.steer_lag;
+                }
+                let lagged = (target - self.delta_f) * self.blend;
                 let max_change = p.max_steer_rate * dt;
                 self.delta_f = (self.delta_f + lagged.clamp(-max_change, max_change))
                     .clamp(-p.max_steer, p.max_steer);

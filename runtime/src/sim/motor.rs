@@ -58,17 +58,26 @@ impl MotorParams {
 pub struct Motors {
     /// Delivered torque per wheel (N·m), order fl fr rl rr.
     pub torque: [f64; 4],
+    /// `1 − exp(−dt / τ)` for the period and time constant it was computed for.
+    blend: f64,
+    blend_period: f64,
+    blend_time_constant: f64,
 }
 
 impl Motors {
     /// Advance the lag by `dt` towards `command`, then clamp into the envelope at the present
     /// wheel speeds (the power limit holds at every instant, not only in steady state).
     pub fn update(&mut self, params: &MotorParams, command: &[f64; 4], omega: &[f64; 4], dt: f64) {
-        let blend = if params.time_constant > 0.0 {
-            1.0 - libm::exp(-dt / params.time_constant)
-        } else {
-            1.0
-        };
+        if dt != self.blend_period || params.time_constant != self.blend_time_constant {
+            self.blend = if params.time_constant > 0.0 {
+                1.0 - libm::exp(-dt / params.time_constant)
+            } else {
+                1.0
+            };
+            self.blend_period = dt;
+            self.blend_time_constant = params.time_constant;
+        }
+        let blend = self.blend;
         for i in 0..4 {
             let target = params.clamp(command[i], omega[i]);
             let lagged = self.torque[i] + blend * (target - self.torque[i]);

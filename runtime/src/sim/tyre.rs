@@ -200,7 +200,7 @@ impl ShapeTable {
     }
 
     /// G(s) for s ≥ 0.
-    #[inline]
+    #[inline(always)]
     fn value(&self, s: f64) -> f64 {
         let u = s * TABLE_DENSITY;
         if u.is_nan() || u >= TABLE_INTERVALS as f64 {
@@ -222,6 +222,7 @@ impl ShapeTable {
 }
 
 /// `sin(C atan(φ s − E (φ s − atan(φ s))))`.
+#[cold]
 fn exact_shape(shape: f64, curvature: f64, peak_argument: f64, s: f64) -> f64 {
     let u = peak_argument * s;
     libm::sin(shape * libm::atan(u - curvature * (u - libm::atan(u))))
