@@ -38,7 +38,12 @@ fn random_problem(rng: &mut Rng) -> Problem {
     let mut upper = [0.0; WHEELS];
     for i in 0..WHEELS {
         cost[i] = rng.log_uniform(1e-5, 1e-2);
-        let limit = rng.uniform(0.0, 400.0);
+        // A wheel above the motor's maximum speed (or without load) has no torque at all.
+        let limit = if rng.uniform(0.0, 1.0) < 0.05 {
+            0.0
+        } else {
+            rng.uniform(0.0, 400.0)
+        };
         lower[i] = -limit;
         upper[i] = limit;
         // Some problems get asymmetric boxes that exclude zero (tests the clamped start).

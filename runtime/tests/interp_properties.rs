@@ -48,7 +48,26 @@ prop_compose! {
     }
 }
 
+/// The hand-built strategies and every strategy in `strategies/`.
 fn strategies() -> Vec<Strategy> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../strategies");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("strategies/ exists")
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "yaw"))
+        .collect();
+    files.sort();
+    let mut all: Vec<Strategy> = files
+        .iter()
+        .map(|f| {
+            yawc_dsl::compile(&std::fs::read_to_string(f).unwrap()).expect("strategy compiles")
+        })
+        .collect();
+    all.extend(hand_built());
+    all
+}
+
+fn hand_built() -> Vec<Strategy> {
     vec![
         speed_only(),
         ordinary(Defuzzifier::WeightedAverage),
@@ -60,8 +79,8 @@ fn strategies() -> Vec<Strategy> {
     ]
 }
 
-fn motor() -> MotorEnvelope {
-    let m = paper_vehicle().motor;
+fn motor_of(strategy: &Strategy) -> MotorEnvelope {
+    let m = &strategy.vehicle.motor;
     MotorEnvelope {
         peak_torque: m.peak_torque,
         peak_power: m.peak_power,
@@ -80,20 +99,23 @@ proptest! {
                 let command = controller.step(s, 0.001);
                 for (i, t) in command.torque.iter().enumerate() {
                     prop_assert!(t.is_finite(), "{}: {:?}", strategy.name, command);
-                    prop_assert!(t.abs() <= motor().torque_limit(s.omega[i]) + 1e-9,
+                    prop_assert!(t.abs() <= motor_of(&strategy).torque_limit(s.omega[i]) + 1e-9,
                         "{}: wheel {i} {t} at omega {}", strategy.name, s.omega[i]);
                 }
                 if command.fallback {
                     prop_assert_eq!(command.mz_des, 0.0);
                 }
-                if let Allocation::Optimal(_) = strategy.allocation {
-                    // Every optimal strategy here has the friction bound on (eq 9), also in
-                    // the fallback (a wheel with non-finite inputs gets a zero limit).
-                    for i in 0..4 {
-                        let stiffness = if i < 2 { 55_000.0 } else { 47_500.0 };
-                        let limit = friction_torque_limit(s.mu[i], s.fz[i], s.alpha[i], stiffness, 0.3);
-                        prop_assert!(command.torque[i].abs() <= limit + 1e-9,
-                            "{}: wheel {i} {} above friction limit {limit}", strategy.name, command.torque[i]);
+                if let Allocation::Optimal(o) = &strategy.allocation {
+                    if o.bounds.friction {
+                        // The friction ellipse (eq 9) holds, also in the fallback (a wheel with
+                        // non-finite inputs gets a zero limit).
+                        let v = &strategy.vehicle;
+                        for i in 0..4 {
+                            let axle = if i < 2 { v.cornering_stiffness_front } else { v.cornering_stiffness_rear };
+                            let limit = friction_torque_limit(s.mu[i], s.fz[i], s.alpha[i], axle / 2.0, v.wheel_radius);
+                            prop_assert!(command.torque[i].abs() <= limit + 1e-9,
+                                "{}: wheel {i} {} above friction limit {limit}", strategy.name, command.torque[i]);
+                        }
                     }
                 }
             }
@@ -102,15 +124,20 @@ proptest! {
 
     #[test]
     fn speed_only_never_asks_for_a_yaw_moment(trace in proptest::collection::vec(sensors(), 1..6)) {
-        let mut controller = Interpreter::new(&speed_only());
-        for s in &trace {
-            let command = controller.step(s, 0.001);
-            prop_assert_eq!(command.mz_des, 0.0);
-            // Equal torques wherever the motors allow the share.
-            let share = command.torque.iter().cloned().fold(0.0f64, |m, t| if t.abs() > m.abs() { t } else { m });
-            for (i, t) in command.torque.iter().enumerate() {
-                let limit = motor().torque_limit(s.omega[i]);
-                prop_assert!(*t == share || t.abs() == limit, "{:?}", command.torque);
+        let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../strategies/speed-only.yaw");
+        let compiled = yawc_dsl::compile(&std::fs::read_to_string(file).unwrap()).unwrap();
+        for strategy in [speed_only(), compiled] {
+            prop_assert!(strategy.yaw_moment.is_none());
+            let mut controller = Interpreter::new(&strategy);
+            for s in &trace {
+                let command = controller.step(s, 0.001);
+                prop_assert_eq!(command.mz_des, 0.0);
+                // Equal torques wherever the motors allow the share.
+                let share = command.torque.iter().cloned().fold(0.0f64, |m, t| if t.abs() > m.abs() { t } else { m });
+                for (i, t) in command.torque.iter().enumerate() {
+                    let limit = motor_of(&strategy).torque_limit(s.omega[i]);
+                    prop_assert!(*t == share || t.abs() == limit, "{:?}", command.torque);
+                }
             }
         }
     }
