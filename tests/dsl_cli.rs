@@ -1,0 +1,151 @@
+//! `yawc check` and `yawc fmt` as scripts see them: exit codes, stderr, stdout.
+
+mod dsl_support;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn yawc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_yawc"))
+        .args(args)
+        .output()
+        .expect("yawc runs")
+}
+
+fn path(p: &str) -> String {
+    dsl_support::root().join(p).to_string_lossy().into_owned()
+}
+
+/// A fresh scratch directory for files this test writes.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("yawc-dsl-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    dir
+}
+
+fn write(dir: &Path, name: &str, text: &[u8]) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write");
+    p.to_string_lossy().into_owned()
+}
+
+#[test]
+fn check_exits_0_on_the_strategies() {
+    let out = yawc(&[
+        "check",
+        &path("strategies/adaptive.yaw"),
+        &path("strategies/ordinary.yaw"),
+        &path("strategies/speed-only.yaw"),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stderr.is_empty());
+}
+
+#[test]
+fn check_exits_1_with_located_diagnostics_on_every_error_fixture() {
+    for file in dsl_support::yaw_files("tests/fixtures/err") {
+        let out = yawc(&["check", &file.to_string_lossy()]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{}: {stderr}", file.display());
+        assert!(
+            stderr.contains(&format!("--> {}:", file.display())),
+            "{stderr}"
+        );
+        assert!(stderr.contains('^'), "a caret under the span: {stderr}");
+    }
+}
+
+#[test]
+fn check_exit_codes_for_mixed_files_and_usage() {
+    let good = path("strategies/adaptive.yaw");
+    let bad = path("tests/fixtures/err/unknown_signal.yaw");
+    assert_eq!(yawc(&["check", &good, &bad]).status.code(), Some(1));
+    assert_eq!(
+        yawc(&["check"]).status.code(),
+        Some(2),
+        "no files is a usage error"
+    );
+    assert_eq!(
+        yawc(&["check", "--no-such-flag", &good]).status.code(),
+        Some(2)
+    );
+    let missing = yawc(&["check", "/nonexistent/strategy.yaw"]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("cannot read"));
+}
+
+#[test]
+fn check_ir_prints_the_checked_ir_as_json() {
+    let out = yawc(&["check", "--ir", &path("strategies/adaptive.yaw")]);
+    assert_eq!(out.status.code(), Some(0));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON on stdout");
+    assert_eq!(json["name"], "adaptive");
+    assert_eq!(json["vehicle"]["track"], 1.48);
+    assert_eq!(json["fuzzy"][0]["name"], "correction");
+    // The JSON is the IR: it deserialises back into the same strategy.
+    let ir: yawc_dsl::ir::Strategy = serde_json::from_value(json).expect("IR JSON");
+    let src = std::fs::read_to_string(path("strategies/adaptive.yaw")).unwrap();
+    assert_eq!(ir, yawc_dsl::compile(&src).unwrap());
+}
+
+#[test]
+fn check_reports_invalid_utf8_and_empty_files() {
+    let dir = scratch("bytes");
+    let bin = write(&dir, "bin.yaw", b"strategy x \"\xff\xfe\"\n");
+    let out = yawc(&["check", &bin]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not valid UTF-8"));
+    let empty = write(&dir, "empty.yaw", b"");
+    let out = yawc(&["check", &empty]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("empty.yaw:1:1"));
+}
+
+#[test]
+fn fmt_check_passes_on_the_strategies_and_names_files_that_differ() {
+    let out = yawc(&[
+        "fmt",
+        "--check",
+        &path("strategies/adaptive.yaw"),
+        &path("strategies/ordinary.yaw"),
+        &path("strategies/speed-only.yaw"),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let dir = scratch("fmt");
+    let messy = "strategy m \"d\"\nvehicle { mass 1411 kg; track 1.48 m }\n";
+    let file = write(&dir, "messy.yaw", messy.as_bytes());
+    let out = yawc(&["fmt", "--check", &file]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("messy.yaw"));
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        messy,
+        "--check never writes"
+    );
+
+    let out = yawc(&["fmt", &file]);
+    assert_eq!(out.status.code(), Some(0));
+    let formatted = std::fs::read_to_string(&file).unwrap();
+    assert_eq!(
+        formatted,
+        "strategy m \"d\"\n\nvehicle {\n    mass  1411 kg\n    track 1.48 m\n}\n"
+    );
+    assert_eq!(yawc(&["fmt", "--check", &file]).status.code(), Some(0));
+
+    let broken = write(&dir, "broken.yaw", b"strategy b \"\"\nvehicle {\n");
+    let out = yawc(&["fmt", &broken]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("broken.yaw:"));
+}
