@@ -89,13 +89,14 @@ fn execute(args: &Args, input: impl BufRead, mut output: impl Write) -> Result<(
                 }
                 for (k, &column) in columns.iter().enumerate() {
                     let text = cells[column];
-                    values[k] = match text.parse::<f64>() {
-                        Ok(x) if x.is_finite() => x,
-                        _ => return Err(format!(
-                            "stdin line {line_number}, column {}: `{text}` is not a finite number",
-                            column + 1
-                        )),
+                    let parsed = text.parse::<f64>().ok().filter(|x| x.is_finite());
+                    let Some(value) = parsed else {
+                        let column = column + 1;
+                        return Err(format!(
+                            "stdin line {line_number}, column {column}: `{text}` is not a finite number"
+                        ));
                     };
+                    values[k] = value;
                 }
                 let out = interpreter.evaluate_fuzzy(index, &values).ok_or_else(|| {
                     format!("fuzzy system `{}` could not be evaluated", args.fuzzy)
