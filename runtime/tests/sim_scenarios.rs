@@ -165,3 +165,59 @@ fn csv_has_a_header_and_one_row_per_sample() {
     assert_eq!(rows.len(), run.trace.samples.len());
     assert!(rows.iter().all(|row| row.split(',').count() == columns));
 }
+
+#[test]
+fn metrics_json_carries_the_cli_contract_keys() {
+    let scenario = sim::scenario("dlc-joint", &Overrides::default()).unwrap();
+    let run = sim::run(&scenario, &mut Baseline::new());
+    let value = sim::summary_json("dlc-joint", &[("baseline", &run.metrics)]);
+    assert_eq!(value["scenario"], "dlc-joint");
+    let metrics = &value["results"][0]["metrics"];
+    assert_eq!(value["results"][0]["strategy"], "baseline");
+    for key in [
+        "yaw_rate_rms_error",
+        "yaw_rate_max_error",
+        "sideslip_rms_error",
+        "sideslip_max_error",
+        "path_rms_error",
+        "path_max_error",
+        "max_abs_sideslip",
+        "cone_violations",
+        "max_lateral_deviation",
+        "completed",
+        "yaw_rate_rms_error_intent",
+        "yaw_rate_max_error_intent",
+        "sideslip_rms_error_intent",
+        "sideslip_max_error_intent",
+        "time_outside_stability_region",
+        "rms_yaw_moment",
+    ] {
+        assert!(!metrics[key].is_null(), "missing {key}");
+    }
+    assert!(metrics["completed"].is_boolean() && metrics["cone_violations"].is_u64());
+}
+
+#[test]
+fn plots_are_written_as_svg() {
+    let scenario = sim::scenario("dlc-mu-split", &Overrides::default()).unwrap();
+    let run = sim::run(&scenario, &mut Baseline::new());
+    let dir = std::env::temp_dir().join(format!("yawc-sim-plots-{}", std::process::id()));
+    let files = sim::write_plots(&[("baseline", &run), ("again", &run)], &scenario, &dir).unwrap();
+    assert_eq!(files.len(), 6);
+    for file in &files {
+        let text = std::fs::read_to_string(file).unwrap();
+        assert!(
+            text.starts_with("<svg") && text.contains("baseline"),
+            "{}",
+            file.display()
+        );
+    }
+    assert!(std::fs::read_to_string(&files[0])
+        .unwrap()
+        .contains("trajectory"));
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(matches!(
+        sim::write_plots(&[], &scenario, &dir),
+        Err(sim::PlotError::NoRuns)
+    ));
+}

@@ -16,6 +16,25 @@
 //! t_k under the applied inputs. Stepping never allocates ([`Simulation::step`]); [`run`]
 //! preallocates its trace.
 //!
+//! # Conventions
+//!
+//! ISO 8855 axes: x forward, y left, z up, yaw anticlockwise positive; SI units, angles in rad.
+//! Wheels are ordered fl fr rl rr ([`crate::WHEELS`]). Wheel torques are positive when driving and
+//! negative when braking regeneratively. The slip angle α is positive when the contact patch
+//! slides left (the lateral force then points right, eq 10's sign); β = atan(v_y / v_x).
+//! Cornering stiffnesses are positive (the convention of [`crate::kernels::reference`]).
+//! The sensors are ideal: true states and the true μ under each wheel, as the paper assumes of its
+//! observer; a_x, a_y and β̇ are the mean values over the last control period.
+//!
+//! # What the model leaves out
+//!
+//! A control engineer comparing strategies on it should know: no roll, pitch or heave dynamics
+//! (loads are quasi-static, one period late); no tyre relaxation length, camber or aligning
+//! moment; both front wheels steer by δ_f (no Ackermann, no steering compliance); the motors
+//! are ideal torque sources within their envelope and lag (no efficiency, no battery limit);
+//! no brakes other than the motors. The tyre coefficients beyond the cited 320i shape set are
+//! typical values, documented in [`tyre`].
+//!
 //! ```
 //! use yawc_runtime::sim::{self, Overrides};
 //! use yawc_runtime::{Command, Controller, Sensors};

@@ -13,7 +13,12 @@ pub const DEFAULT_MU_HIGH: f64 = 0.75;
 pub const DEFAULT_MU_LOW: f64 = 0.2;
 /// Default control period (s): 1 kHz.
 pub const DEFAULT_CONTROL_PERIOD: f64 = 1e-3;
-/// Deceleration demanded in `split-mu-braking` (m/s²): 0.3 g.
+/// Deceleration demanded in `split-mu-braking` (m/s²): 0.3 g. With μ 0.2 under the left
+/// wheels and the right wheels held to 340 N·m by the motor envelope, the car can regenerate at
+/// most ≈ 0.29 g (left peaks ≈ 1.06 kN front and 0.57 kN rear under the braking load transfer,
+/// right 1.13 kN each, plus drag and rolling resistance): the demand sits at the edge of what
+/// the hardware can do, so the allocation decides how close a strategy gets and at what yaw
+/// disturbance.
 pub const BRAKING_DECELERATION: f64 = 0.3 * GRAVITY;
 /// Speed at which the `split-mu-braking` demand stops falling (m/s): 10 km/h.
 pub const BRAKING_FINAL_SPEED: f64 = 10.0 / 3.6;
