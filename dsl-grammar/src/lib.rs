@@ -9,6 +9,9 @@
 //! [`Checked`] proof that the IR came out of the checker. Every failure is a [`Diagnostics`]
 //! value carrying *all* problems found, each with a byte span, message, labels and hint; render
 //! it with [`Diagnostics::render`].
+//!
+//! The language reference (syntax, units, stage order, fuzzy semantics, diagnostics, layout) is
+//! `dsl-grammar/LANGUAGE.md`.
 
 pub mod ast;
 mod checker;
