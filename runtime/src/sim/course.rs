@@ -117,6 +117,26 @@ impl DoubleLaneChange {
         }
     }
 
+    /// Centre-line y at `x` (the first half of [`DoubleLaneChange::centre_line`]).
+    pub fn centre_y(&self, x: f64) -> f64 {
+        let [entry, offset, exit] = &self.lanes;
+        let blend = |from: &LaneSection, to: &LaneSection| {
+            let s = (x - from.x_end) / (to.x_start - from.x_end);
+            from.centre_y + 0.5 * (to.centre_y - from.centre_y) * (1.0 - libm::cos(PI * s))
+        };
+        if x <= entry.x_end {
+            entry.centre_y
+        } else if x < offset.x_start {
+            blend(entry, offset)
+        } else if x <= offset.x_end {
+            offset.centre_y
+        } else if x < exit.x_start {
+            blend(offset, exit)
+        } else {
+            exit.centre_y
+        }
+    }
+
     /// First and last cone x (m).
     pub fn cone_span(&self) -> (f64, f64) {
         (self.lanes[0].x_start, self.lanes[2].x_end)
@@ -163,6 +183,17 @@ impl Course {
                 Some(radius - libm::sqrt(x * x + dy * dy))
             }
             Course::Open => None,
+        }
+    }
+
+    /// Which side of the centre line (x, y) lies on: positive left, negative right, with the
+    /// sign of [`Course::centre_offset`] but not its size (cheaper; what a μ-split road needs).
+    pub fn side_of_centre(&self, x: f64, y: f64) -> f64 {
+        match self {
+            Course::DoubleLaneChange(dlc) => y - dlc.centre_y(x),
+            Course::Straight { .. } => y,
+            Course::Circle { .. } => self.centre_offset(x, y).unwrap_or(y),
+            Course::Open => y,
         }
     }
 
@@ -252,6 +283,7 @@ mod tests {
         for i in 0..2000 {
             let x = 40.0 + 0.1 * f64::from(i);
             let (a, slope) = dlc.centre_line(x);
+            assert_eq!(dlc.centre_y(x), a);
             let (b, _) = dlc.centre_line(x + 1e-4);
             assert!(((b - a) / 1e-4 - slope).abs() < 1e-3, "slope at {x}");
         }

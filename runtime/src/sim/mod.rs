@@ -271,7 +271,11 @@ impl<'a> Simulation<'a> {
         let mut outputs = WheelOutputs::default();
         let mut state = start;
         for i in 0..substeps {
-            let (next, _, wheel) = self.plant.rk4_step(&state, &input, h);
+            let (next, _, wheel) = if i == 0 {
+                self.plant.rk4_step_oriented(&state, &input, h, heading)
+            } else {
+                self.plant.rk4_step(&state, &input, h)
+            };
             if i == 0 {
                 outputs = wheel;
             }

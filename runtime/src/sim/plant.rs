@@ -389,6 +389,16 @@ impl Plant {
     /// What stays constant over a step: the steer's sine and cosine and the tyres' operating
     /// points at the held loads and μ.
     fn held(&self, state: &PlantState, input: &PlantInput) -> Held {
+        let heading = (libm::sin(state.heading), libm::cos(state.heading));
+        self.held_oriented(state, input, heading)
+    }
+
+    fn held_oriented(
+        &self,
+        state: &PlantState,
+        input: &PlantInput,
+        (sin_heading, cos_heading): (f64, f64),
+    ) -> Held {
         let mut points = [OperatingPoint::default(); 4];
         for (point, (fz, mu)) in points.iter_mut().zip(input.fz.iter().zip(input.mu.iter())) {
             *point = self.tyre.operating_point(*fz, *mu);
@@ -397,8 +407,8 @@ impl Plant {
             sin_delta: libm::sin(input.delta_f),
             cos_delta: libm::cos(input.delta_f),
             heading: state.heading,
-            sin_heading: libm::sin(state.heading),
-            cos_heading: libm::cos(state.heading),
+            sin_heading,
+            cos_heading,
             points,
         }
     }
@@ -469,11 +479,31 @@ impl Plant {
         input: &PlantInput,
         h: f64,
     ) -> (PlantState, PlantRate, WheelOutputs) {
-        let held = self.held(state, input);
-        let (k1, outputs) = self.rates_held(state, input, &held);
-        let (k2, _) = self.rates_held(&state.add_scaled(&k1, 0.5 * h), input, &held);
-        let (k3, _) = self.rates_held(&state.add_scaled(&k2, 0.5 * h), input, &held);
-        let (k4, _) = self.rates_held(&state.add_scaled(&k3, h), input, &held);
+        self.rk4_step_held(state, input, h, &self.held(state, input))
+    }
+
+    /// [`Plant::rk4_step`] when the caller already has `(sin ψ, cos ψ)` of the state's heading.
+    pub(crate) fn rk4_step_oriented(
+        &self,
+        state: &PlantState,
+        input: &PlantInput,
+        h: f64,
+        heading: (f64, f64),
+    ) -> (PlantState, PlantRate, WheelOutputs) {
+        self.rk4_step_held(state, input, h, &self.held_oriented(state, input, heading))
+    }
+
+    fn rk4_step_held(
+        &self,
+        state: &PlantState,
+        input: &PlantInput,
+        h: f64,
+        held: &Held,
+    ) -> (PlantState, PlantRate, WheelOutputs) {
+        let (k1, outputs) = self.rates_held(state, input, held);
+        let (k2, _) = self.rates_held(&state.add_scaled(&k1, 0.5 * h), input, held);
+        let (k3, _) = self.rates_held(&state.add_scaled(&k2, 0.5 * h), input, held);
+        let (k4, _) = self.rates_held(&state.add_scaled(&k3, h), input, held);
         let combine = |a: f64, b: f64, c: f64, d: f64| (a + 2.0 * b + 2.0 * c + d) / 6.0;
         let mut omega = [0.0; 4];
         for (i, w) in omega.iter_mut().enumerate() {

@@ -91,7 +91,7 @@ impl Road {
             } => {
                 if x < *x_from {
                     *before
-                } else if course.centre_offset(x, y).unwrap_or(y) > 0.0 {
+                } else if course.side_of_centre(x, y) > 0.0 {
                     *left
                 } else {
                     *right

@@ -102,7 +102,9 @@ impl MagicFormula {
     /// Cornering stiffness K_y (N/rad, positive) at load `fz` (N); independent of μ.
     pub fn cornering_stiffness(&self, fz: f64) -> f64 {
         let fz0 = self.nominal_load;
-        self.pky1.abs() * fz0 * libm::sin(2.0 * libm::atan(fz.max(0.0) / (self.pky2 * fz0)))
+        // sin(2 atan z) = 2 z / (1 + z²): the same value without transcendental calls.
+        let z = fz.max(0.0) / (self.pky2 * fz0);
+        self.pky1.abs() * fz0 * 2.0 * z / (1.0 + z * z)
     }
 
     /// Longitudinal peak force D_x (N) at load `fz` on a road of adhesion `mu`.
