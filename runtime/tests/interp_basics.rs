@@ -209,3 +209,96 @@ fn default_sensors_do_not_panic() {
         assert!(command.torque.iter().all(|t| t.is_finite()));
     }
 }
+
+/// A one-rule system that always answers `value` (weighted average of one term at `value`).
+fn constant_system(name: &str, value: f64) -> yawc_dsl::ir::FuzzySystem {
+    use yawc_dsl::ir::*;
+    FuzzySystem {
+        name: name.into(),
+        description: String::new(),
+        inputs: vec![FuzzyInput {
+            name: "e".into(),
+            expr: Expr::Signal(Signal::YawError),
+            range: [-1.0, 1.0],
+            universe: [-1.0, 1.0],
+            terms: vec![Term {
+                name: "ANY".into(),
+                membership: Membership::Trapezoid {
+                    a: -2.0,
+                    b: -1.5,
+                    c: 1.5,
+                    d: 2.0,
+                },
+            }],
+        }],
+        output: FuzzyOutput {
+            name: name.into(),
+            universe: [-1.0, 1.0],
+            range: [-1000.0, 1000.0],
+            terms: vec![Term {
+                name: "C".into(),
+                membership: Membership::Triangle {
+                    a: value / 1000.0 - 0.1,
+                    b: value / 1000.0,
+                    c: value / 1000.0 + 0.1,
+                },
+            }],
+        },
+        rules: vec![Rule {
+            antecedent: vec![0],
+            consequent: 0,
+        }],
+        and: AndOp::Min,
+        implication: Implication::Min,
+        aggregation: Aggregation::Max,
+        defuzzifier: Defuzzifier::WeightedAverage,
+    }
+}
+
+#[test]
+fn fuzzy_pid_gains_are_base_plus_delta_in_the_documented_order() {
+    use yawc_dsl::ir::{BinOp, Pid, Signal, YawMoment};
+    let mut strategy = speed_only();
+    strategy.speed = None;
+    strategy.fuzzy = vec![
+        constant_system("dkp", 250.0),
+        constant_system("dki", 500.0),
+        constant_system("dkd", -20.0),
+    ];
+    strategy.yaw_moment = Some(YawMoment {
+        correction: None,
+        pid: Pid {
+            error: bin(BinOp::Sub, s(Signal::YawRateDes), s(Signal::YawRateNominal)),
+            kp: 1000.0,
+            ki: 100.0,
+            kd: 50.0,
+            integrator_limit: f64::INFINITY,
+            derivative_filter: 0.0,
+            output_limit: f64::INFINITY,
+        },
+        delta_kp: Some(0),
+        delta_ki: Some(1),
+        delta_kd: Some(2),
+    });
+    let mut controller = Interpreter::new(&strategy);
+    let mut sensors = cornering_sensors();
+    let first = controller.step(&sensors, DT);
+    let e1 = first.yaw_rate_des - sensors.yaw_rate;
+    // Step 1: no previous error, rate 0; k = (1250, 600, 30); I = e1·dt.
+    let expected = 1250.0 * e1 + 600.0 * (e1 * DT);
+    assert!(
+        (first.mz_des - expected).abs() < 1e-9 * expected.abs(),
+        "{} vs {expected}",
+        first.mz_des
+    );
+    sensors.yaw_rate += 0.01;
+    let second = controller.step(&sensors, DT);
+    let e2 = second.yaw_rate_des - sensors.yaw_rate;
+    let rate = (e2 - e1) / DT;
+    let expected = 1250.0 * e2 + 600.0 * (e1 * DT + e2 * DT) + 30.0 * rate;
+    assert!(
+        (second.mz_des - expected).abs() < 1e-9 * expected.abs(),
+        "{} vs {expected}",
+        second.mz_des
+    );
+}
