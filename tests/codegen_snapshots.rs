@@ -87,8 +87,12 @@ fn a_changed_rule_cell_changes_the_generated_code() {
         .collect();
     // The header line (new hash), the SOURCE_SHA256 line and one row of one rule table.
     assert_eq!(changed.len(), 3, "{changed:#?}");
+    // The table row: `[PB, PB, PB, PM, PB, PB, PB],` became `[PB, PB, PB, NB, PB, PB, PB],`.
     assert!(
-        changed.iter().any(|(a, _)| a.contains("[&")),
+        changed
+            .iter()
+            .any(|(a, b)| a.trim_start().starts_with("[PB, PB, PB, PM")
+                && b.trim_start().starts_with("[PB, PB, PB, NB")),
         "{changed:#?}"
     );
 }

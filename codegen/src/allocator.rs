@@ -15,6 +15,13 @@ use crate::expr::{expr, Env};
 /// The allocator constants: geometry, motor envelope, per-wheel tyre stiffness.
 pub fn allocation_consts(allocation: &Allocation, vehicle: &Vehicle) -> TokenStream {
     let half_track = float(vehicle.track / 2.0);
+    let front = float(vehicle.cornering_stiffness_front / 2.0);
+    let rear = float(vehicle.cornering_stiffness_rear / 2.0);
+    // The bounds the strategy uses; the safe fallback also clamps to them (motor always on).
+    let (motor_bound, friction_bound) = match allocation {
+        Allocation::Optimal(o) => (o.bounds.motor, o.bounds.friction),
+        Allocation::Equal => (true, false),
+    };
     let mut items = quote! {
         /// Half the track, eq 8's d (m).
         const HALF_TRACK: f64 = #half_track;
@@ -24,10 +31,19 @@ pub fn allocation_consts(allocation: &Allocation, vehicle: &Vehicle) -> TokenStr
             peak_power: MOTOR_PEAK_POWER,
             max_speed: MOTOR_MAX_SPEED,
         };
+        /// Per-tyre cornering stiffness (N/rad, positive): half the axle's, fl fr rl rr.
+        const TYRE_STIFFNESS: [f64; 4] = [#front, #front, #rear, #rear];
+        /// The per-wheel bounds the strategy uses (the safe fallback clamps to them too, with the
+        /// motor envelope always on).
+        const BOUNDS: BoundsConfig = BoundsConfig {
+            motor: MOTOR,
+            motor_bound: #motor_bound,
+            friction_bound: #friction_bound,
+            tyre_stiffness: TYRE_STIFFNESS,
+            wheel_radius: WHEEL_RADIUS,
+        };
     };
     if let Allocation::Optimal(optimal) = allocation {
-        let front = float(vehicle.cornering_stiffness_front / 2.0);
-        let rear = float(vehicle.cornering_stiffness_rear / 2.0);
         let weights = match optimal.weights {
             WorkloadWeights::Equal => quote!(Weights::Equal),
             WorkloadWeights::Workload { floor } => {
@@ -43,8 +59,6 @@ pub fn allocation_consts(allocation: &Allocation, vehicle: &Vehicle) -> TokenStr
         };
         let friction_in_cost = optimal.friction_in_cost;
         items.extend(quote! {
-            /// Per-tyre cornering stiffness (N/rad, positive): half the axle's, fl fr rl rr.
-            const TYRE_STIFFNESS: [f64; 4] = [#front, #front, #rear, #rear];
             #[doc = #weights_doc]
             const WEIGHTS: Weights = #weights;
             /// Whether Γ divides by each wheel's μ (eq 14).

@@ -17,7 +17,8 @@ const ROOT_RESERVED: &[&str] = &[
     "Controller",
     "Sensors",
     "Command",
-    "Sampled",
+    "CentroidSample",
+    "activate",
     "centroid",
     "math",
     "BICYCLE",
@@ -65,8 +66,8 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
     let mut out = quote! {
         #[allow(unused_imports)]
         use yawc_runtime::allocation::{
-            cost_weights, demand_residual, equal_split, friction_torque_limit, solve_active_set, workload_weights,
-            ActiveSetState, MotorEnvelope, Problem, WheelInputs, Weights,
+            cost_weights, demand_residual, equal_split, fallback_torques, friction_torque_limit, solve_active_set, workload_weights,
+            ActiveSetState, BoundsConfig, MotorEnvelope, Problem, WheelInputs, Weights,
         };
         #[allow(unused_imports)]
         use yawc_runtime::kernels::math;

@@ -15,9 +15,11 @@
 //!    the kernel's membership formulas), and only those two are evaluated, by the kernel's
 //!    `MembershipFn::degree`;
 //! 3. only the (at most four) rules of those terms get a strength, by the kernel's `AndOp`;
-//! 4. the centroid uses output-term memberships precomputed at generation time *by the kernel's
-//!    own `degree` at the kernel's own sample points* `x_i = lo + (i + ½)·dx`, and sums only
-//!    over the samples where a fired term is non-zero.
+//! 4. the fired rules' strengths are aggregated per output term (max, as the kernel does);
+//! 5. the centroid uses output-term memberships precomputed at generation time *by the kernel's
+//!    own `degree` at the kernel's own sample points* `x_i = lo + (i + ½)·dx`, keeps per sample
+//!    only the terms that are non-zero there (two for a uniform partition), and sums only over
+//!    the samples where an activated term is non-zero.
 //!
 //! Each skipped quantity is exactly zero in the general evaluation, and adding or taking the
 //! maximum with an exact zero does not change a non-negative `f64` (a partial sum that starts at
@@ -180,7 +182,7 @@ pub fn sample_points(universe: [f64; 2], resolution: u32) -> Vec<f64> {
 /// What the crate root must provide for the emitted systems.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Needs {
-    /// The shared `Sampled` type and `centroid` function.
+    /// The shared `CentroidSample` type and the `activate` and `centroid` functions.
     pub centroid: bool,
 }
 
@@ -251,7 +253,8 @@ pub fn fuzzy_module(
         "SYSTEM",
         "AND",
         "IMPLICATION",
-        "SAMPLE_X",
+        "SAMPLES",
+        "SUPPORT",
         "RULES",
         "OUTPUT",
         "MembershipFn",
@@ -375,54 +378,96 @@ fn input_items(
     }
 }
 
-/// Output constants for the centroid: the sample points and each term sampled on them.
+/// Output constants for the centroid: each term's index and membership function, its sample
+/// support, and the sample table — per sample point `x_i`, the (at most `K`) output terms that
+/// are non-zero there with their memberships, computed by the kernel's own `degree` at the
+/// kernel's own points.
 fn centroid_items(
     system: &FuzzySystem,
     resolution: u32,
     names: &mut Namer,
-) -> (TokenStream, Vec<Ident>, usize) {
+) -> (TokenStream, Vec<Ident>) {
     let output = &system.output;
     let xs = sample_points(output.universe, resolution);
     let n = xs.len();
-    let n_lit = Literal::usize_unsuffixed(n);
-    let xs_value = float_array(&xs);
-    let mut items = quote! {
-        /// Centroid sample points `x_i = lo + (i + ½)·dx` of the output universe (midpoint rule).
-        const SAMPLE_X: [f64; #n_lit] = #xs_value;
-    };
+    let kernels: Vec<MembershipFn> = output
+        .terms
+        .iter()
+        .map(|t| kernel_membership(&t.membership))
+        .collect();
+    let mut items = TokenStream::new();
     let mut idents = Vec::new();
-    for term in &output.terms {
-        let kernel = kernel_membership(&term.membership);
-        let degree: Vec<f64> = xs.iter().map(|&x| kernel.degree(x)).collect();
-        let first = degree.iter().position(|&d| d != 0.0).unwrap_or(n);
-        let end = degree
-            .iter()
-            .rposition(|&d| d != 0.0)
-            .map_or(first, |i| i + 1);
+    for (index, term) in output.terms.iter().enumerate() {
         let ident = names.ident(&term.name, Case::Screaming);
-        let degree_value = float_array(&degree);
-        let (first, end) = (
-            Literal::usize_unsuffixed(first),
-            Literal::usize_unsuffixed(end),
-        );
+        let function_ident =
+            names.ident(&format!("{}_{}", output.name, term.name), Case::Screaming);
+        let index_lit = Literal::usize_unsuffixed(index);
         let membership = membership_const(&term.membership);
         let doc = format!(
-            " Output term `{}` of `{}` ({}), sampled at `SAMPLE_X`.",
-            term.name,
-            output.name,
-            quote!(#membership).to_string().replace(" :: ", "::")
+            " Output term `{}` of `{}` (its index).",
+            term.name, output.name
         );
+        let function_doc = format!(" Membership function of output term `{}`.", term.name);
         items.extend(quote! {
             #[doc = #doc]
-            const #ident: super::Sampled<#n_lit> = super::Sampled {
-                degree: #degree_value,
-                first: #first,
-                end: #end,
-            };
+            const #ident: usize = #index_lit;
+            #[doc = #function_doc]
+            pub const #function_ident: MembershipFn = #membership;
         });
         idents.push(ident);
     }
-    (items, idents, n)
+    // Per sample: the non-zero terms (in term order). Consecutive samples with the same
+    // non-zero terms form a segment; a segment is padded to `width` terms with zero degrees
+    // (a zero degree shapes to zero and leaves the maximum alone).
+    let per_sample: Vec<Vec<(usize, f64)>> = xs
+        .iter()
+        .map(|&x| {
+            kernels
+                .iter()
+                .enumerate()
+                .map(|(t, k)| (t, k.degree(x)))
+                .filter(|&(_, d)| d != 0.0)
+                .collect()
+        })
+        .collect();
+    let width = per_sample.iter().map(Vec::len).max().unwrap_or(0).max(1);
+    let mut segments: Vec<(usize, usize, Vec<usize>)> = Vec::new();
+    for (i, terms) in per_sample.iter().enumerate() {
+        let mut indices: Vec<usize> = terms.iter().map(|&(t, _)| t).collect();
+        let pad = indices.first().copied().unwrap_or(0);
+        indices.resize(width, pad);
+        match segments.last_mut() {
+            Some((_, end, last)) if *last == indices => *end = i + 1,
+            _ => segments.push((i, i + 1, indices)),
+        }
+    }
+    let rows = per_sample.iter().zip(&xs).map(|(terms, &x)| {
+        let mut degrees: Vec<TokenStream> = terms.iter().map(|&(_, d)| float(d)).collect();
+        degrees.resize_with(width, || float(0.0));
+        let x = float(x);
+        quote!((#x, [#(#degrees),*]))
+    });
+    let segment_rows = segments.iter().map(|(first, end, terms)| {
+        let (first, end) = (
+            Literal::usize_unsuffixed(*first),
+            Literal::usize_unsuffixed(*end),
+        );
+        let terms = terms.iter().map(|&t| &idents[t]);
+        quote!(([#first, #end], [#(#terms),*]))
+    });
+    let (n_lit, width_lit, segments_lit) = (
+        Literal::usize_unsuffixed(n),
+        Literal::usize_unsuffixed(width),
+        Literal::usize_unsuffixed(segments.len()),
+    );
+    items.extend(quote! {
+        /// The centroid's sample points `x_i = lo + (i + ½)·dx` of the output universe
+        /// (midpoint rule), each with the memberships of the output terms of its segment.
+        const SAMPLES: [(f64, [f64; #width_lit]); #n_lit] = [#(#rows),*];
+        /// Runs `[first, end)` of consecutive samples with the same non-zero output terms.
+        const SEGMENTS: [([usize; 2], [usize; #width_lit]); #segments_lit] = [#(#segment_rows),*];
+    });
+    (items, idents)
 }
 
 /// Output constants for the weighted average: each term's centre.
@@ -478,30 +523,23 @@ fn specialised(
         Defuzzifier::Centroid { resolution } => Some(resolution),
         Defuzzifier::WeightedAverage => None,
     };
-    let (cell_type, term_idents, by_reference) = match centroid {
+    let (cell_type, term_idents) = match centroid {
         Some(resolution) => {
-            let (tokens, idents, n) = centroid_items(system, resolution, names);
-            let n = Literal::usize_unsuffixed(n);
+            let (tokens, idents) = centroid_items(system, resolution, names);
             items.extend(tokens);
             items.extend(quote! {
                 /// Implication: how a rule's strength shapes its consequent term.
                 const IMPLICATION: Implication = #implication;
             });
-            (quote!(&super::Sampled<#n>), idents, true)
+            (quote!(usize), idents)
         }
         None => {
             let (tokens, idents) = centre_items(system, names);
             items.extend(tokens);
-            (quote!(f64), idents, false)
+            (quote!(f64), idents)
         }
     };
-    let cell_item = |t: &Ident| {
-        if by_reference {
-            quote!(&#t)
-        } else {
-            quote!(#t)
-        }
-    };
+    let cell_item = |t: &Ident| quote!(#t);
     // The table in the text's layout: `RULES[row term][column term]`.
     let consequent = |rule: usize| &term_idents[system.rules[rule].consequent];
     let (table_type, table_value, table_doc) = match layout {
@@ -598,13 +636,19 @@ fn specialised(
     let universe_range = quote!(OUTPUT.universe, OUTPUT.range);
     match centroid {
         Some(_) => {
-            let entries = fired
-                .iter()
-                .map(|(strength, lookup)| quote!((#strength, #lookup.copied())));
-            let count = Literal::usize_unsuffixed(fired.len());
+            let n_terms = Literal::usize_unsuffixed(output.terms.len());
+            let mut activations = TokenStream::new();
+            for (strength, lookup) in &fired {
+                activations.extend(quote! {
+                    if let Some(&term) = #lookup {
+                        super::activate(&mut activation, term, #strength);
+                    }
+                });
+            }
             body.extend(quote! {
-                let fired: [(f64, Option<#cell_type>); #count] = [#(#entries),*];
-                let crisp = super::centroid(&SAMPLE_X, &fired, IMPLICATION, OUTPUT.universe);
+                let mut activation = [0.0; #n_terms];
+                #activations
+                let crisp = super::centroid(&SAMPLES, &SEGMENTS, &activation, IMPLICATION, OUTPUT.universe);
                 affine(crisp, #universe_range)
             });
         }
@@ -732,48 +776,47 @@ fn general(system: &FuzzySystem, args: &[Ident], names: &mut Namer) -> Result<To
 /// The crate-root items shared by every specialised centroid system.
 pub fn centroid_support() -> TokenStream {
     quote! {
-        /// One output term sampled at its system's centroid points; zero outside
-        /// `degree[first..end]`.
-        struct Sampled<const N: usize> {
-            degree: [f64; N],
-            first: usize,
-            end: usize,
+        /// Aggregation into a term's activation: the largest strength of its fired rules.
+        fn activate<const T: usize>(activation: &mut [f64; T], term: usize, strength: f64) {
+            if let Some(slot) = activation.get_mut(term) {
+                *slot = if *slot > strength { *slot } else { strength };
+            }
         }
 
-        /// Midpoint-rule centroid (fuzzylite's) of the aggregated output set of the fired
-        /// rules, over the samples where a fired rule's term is non-zero; the centre of the
-        /// universe when nothing fired. Equal bit for bit to the runtime kernel's centroid over
-        /// every rule and every sample (see the `fuzzy` emitter's docs).
-        fn centroid<const N: usize, const R: usize>(
-            sample_x: &[f64; N],
-            fired: &[(f64, Option<&Sampled<N>>); R],
+        /// Midpoint-rule centroid (fuzzylite's) of the aggregated output set, over the sample
+        /// segments where an activated term is non-zero; the centre of the universe when
+        /// nothing fired. Equal bit for bit to the runtime kernel's centroid over every term and
+        /// every sample (see the `fuzzy` emitter's docs). Inlined into each system so that its
+        /// implication is a constant.
+        #[inline(always)]
+        fn centroid<const N: usize, const K: usize, const S: usize, const T: usize>(
+            samples: &[(f64, [f64; K]); N],
+            segments: &[([usize; 2], [usize; K]); S],
+            activation: &[f64; T],
             implication: yawc_runtime::kernels::fuzzy::Implication,
             universe: [f64; 2],
         ) -> f64 {
-            let mut first = N;
-            let mut end = 0;
-            for (strength, term) in fired {
-                if let (true, Some(term)) = (*strength > 0.0, term) {
-                    first = first.min(term.first);
-                    end = end.max(term.end);
-                }
-            }
             let mut moment = 0.0;
             let mut area = 0.0;
-            for (i, x) in sample_x.iter().enumerate().take(end).skip(first) {
-                let mut membership = 0.0;
-                for (strength, term) in fired {
-                    if let (true, Some(term)) = (*strength > 0.0, term) {
-                        if let Some(&degree) = term.degree.get(i) {
-                            let shaped = implication.apply(*strength, degree);
-                            if shaped > membership {
-                                membership = shaped;
-                            }
+            for (range, terms) in segments {
+                let strengths = terms.map(|t| activation.get(t).copied().unwrap_or(0.0));
+                if !strengths.iter().any(|s| *s > 0.0) {
+                    continue;
+                }
+                let Some(run) = samples.get(range[0]..range[1]) else {
+                    continue;
+                };
+                for (x, degrees) in run {
+                    let mut membership = 0.0;
+                    for (strength, degree) in strengths.iter().zip(degrees) {
+                        if *strength > 0.0 {
+                            let shaped = implication.apply(*strength, *degree);
+                            membership = if membership > shaped { membership } else { shaped };
                         }
                     }
+                    moment += x * membership;
+                    area += membership;
                 }
-                moment += x * membership;
-                area += membership;
             }
             if area > 0.0 {
                 moment / area

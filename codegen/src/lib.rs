@@ -197,7 +197,7 @@ mod tests {
             "impl yawc_runtime::Controller for Controller",
             "pub mod correction",
             "fn stability_terms(x: f64) -> (usize, [f64; 2])",
-            "const SAMPLE_X: [f64; 100]",
+            "const SAMPLES: [(f64, [f64; 2]); 100]",
         ] {
             assert!(text.contains(needle), "missing {needle}");
         }
@@ -210,10 +210,7 @@ mod tests {
     fn the_text_layout_of_a_rule_table_survives() {
         let text = generate_lib_rs(&testing::paper_like(), "0123").expect("generates");
         // Row NB of the correction table as the hand-built IR writes it (rows μ, columns s).
-        assert!(
-            text.contains("[&PB, &PB, &PM, &PM, &PS, &Z, &Z],"),
-            "{text}"
-        );
+        assert!(text.contains("[PB, PB, PM, PM, PS, Z, Z],"), "{text}");
     }
 
     #[test]

@@ -214,7 +214,12 @@ pub fn controller(
                 }
             }
             None => Command {
-                torque: equal_split(fx_des, &MOTOR, &sensors.omega, WHEEL_RADIUS),
+                torque: fallback_torques(fx_des, &BOUNDS, &WheelInputs {
+                    fz: sensors.fz,
+                    mu: sensors.mu,
+                    omega: sensors.omega,
+                    alpha: sensors.alpha,
+                }),
                 mu,
                 yaw_rate_des,
                 sideslip_des,
