@@ -24,14 +24,103 @@ pub const MAX_EXPR_DEPTH: usize = 100;
 /// Parse a whole file; the first syntax error stops parsing.
 pub fn parse(source: &str) -> Result<File, Diagnostics> {
     prescan(source).map_err(Diagnostics::single)?;
-    let mut pairs = YawParser::parse(Rule::file, source).map_err(|e| syntax_error(source, e))?;
+    let compact = Compact::new(source);
+    let mut pairs = YawParser::parse(Rule::file, &compact.text)
+        .map_err(|e| syntax_error(source, &compact, e))?;
     let file = pairs.next().expect("the file rule always yields one pair");
-    let mut b = Builder { errors: Vec::new() };
+    let mut b = Builder {
+        errors: Vec::new(),
+        map: &compact,
+    };
     let ast = b.file(file);
     if b.errors.is_empty() {
         Ok(ast)
     } else {
         Err(Diagnostics::new(b.errors))
+    }
+}
+
+/// The text pest parses: the source without comments, every run of whitespace and comments
+/// collapsed to one character (a newline if the run had one, so "on the same line" keeps its
+/// meaning), strings kept verbatim. Pest then spends its time on tokens, not on the alignment
+/// and comments of a well-formatted file; spans are mapped back with [`Compact::source_offset`].
+struct Compact {
+    text: String,
+    /// `(compact offset, source offset)` at the start of each piece, increasing; the pieces
+    /// between are copied verbatim, so offsets inside them map linearly.
+    pieces: Vec<(usize, usize)>,
+    source_len: usize,
+}
+
+impl Compact {
+    fn new(source: &str) -> Compact {
+        let b = source.as_bytes();
+        let mut text = String::with_capacity(source.len());
+        let mut pieces = vec![(0, 0)];
+        let mut i = 0;
+        let mut verbatim_from = 0;
+        while i < b.len() {
+            match b[i] {
+                b' ' | b'\t' | b'\r' | b'\n' | b'#' => {
+                    text.push_str(&source[verbatim_from..i]);
+                    let run_start = i;
+                    let mut newline = false;
+                    while i < b.len() {
+                        match b[i] {
+                            b' ' | b'\t' | b'\r' => i += 1,
+                            b'\n' => {
+                                newline = true;
+                                i += 1;
+                            }
+                            b'#' => {
+                                while i < b.len() && b[i] != b'\n' {
+                                    i += 1;
+                                }
+                            }
+                            _ => break,
+                        }
+                    }
+                    pieces.push((text.len(), run_start));
+                    text.push(if newline { '\n' } else { ' ' });
+                    pieces.push((text.len(), i));
+                    verbatim_from = i;
+                }
+                b'"' => {
+                    i += 1;
+                    while i < b.len() && b[i] != b'"' && b[i] != b'\n' {
+                        if b[i] == b'\\' && i + 1 < b.len() && b[i + 1] != b'\n' {
+                            i += 1;
+                        }
+                        i += 1;
+                    }
+                    if i < b.len() && b[i] == b'"' {
+                        i += 1;
+                    }
+                }
+                _ => i += 1,
+            }
+        }
+        text.push_str(&source[verbatim_from..]);
+        Compact {
+            text,
+            pieces,
+            source_len: source.len(),
+        }
+    }
+
+    /// The source offset of a compact offset (a start: the first byte of what is there).
+    fn source_offset(&self, at: usize) -> usize {
+        let k = self.pieces.partition_point(|p| p.0 <= at) - 1;
+        let (c, s) = self.pieces[k];
+        (s + (at - c)).min(self.source_len)
+    }
+
+    /// The source offset of a compact end offset (one past the last byte of a token).
+    fn source_end(&self, end: usize) -> usize {
+        if end == 0 {
+            return 0;
+        }
+        self.source_offset(end - 1) + 1
     }
 }
 
@@ -83,13 +172,13 @@ fn prescan(source: &str) -> Result<(), Diagnostic> {
     Ok(())
 }
 
-fn syntax_error(source: &str, e: pest::error::Error<Rule>) -> Diagnostics {
+fn syntax_error(source: &str, map: &Compact, e: pest::error::Error<Rule>) -> Diagnostics {
     use pest::error::{ErrorVariant, InputLocation};
     let pos = match e.location {
         InputLocation::Pos(p) => p,
         InputLocation::Span((s, _)) => s,
     };
-    let pos = pos.min(source.len());
+    let pos = map.source_offset(pos).min(source.len());
     let found = token_at(source, pos);
     let end = pos + found.len().max(if pos < source.len() { 1 } else { 0 });
     let end = end.min(source.len());
@@ -325,47 +414,6 @@ fn describe(rule: Rule) -> Option<&'static str> {
     })
 }
 
-/// The span of a pair without the whitespace and comments pest skipped after its last token
-/// (`a ~ b?` skips whitespace before trying `b`, even when `b` is absent).
-fn span_of(p: &Pair<Rule>) -> Span {
-    let s = p.as_span();
-    Span::new(s.start(), s.start() + trimmed_len(s.as_str()))
-}
-
-fn trimmed_len(text: &str) -> usize {
-    let mut t = text.trim_end();
-    loop {
-        let line_start = t.rfind('\n').map(|i| i + 1).unwrap_or(0);
-        match comment_start(&t[line_start..]) {
-            Some(c) => t = t[..line_start + c].trim_end(),
-            None => return t.len(),
-        }
-    }
-}
-
-/// Byte offset of a `#` comment in one line, skipping strings.
-fn comment_start(line: &str) -> Option<usize> {
-    let b = line.as_bytes();
-    let mut i = 0;
-    while i < b.len() {
-        match b[i] {
-            b'"' => {
-                i += 1;
-                while i < b.len() && b[i] != b'"' {
-                    if b[i] == b'\\' {
-                        i += 1;
-                    }
-                    i += 1;
-                }
-            }
-            b'#' => return Some(i),
-            _ => {}
-        }
-        i += 1;
-    }
-    None
-}
-
 fn is_keyword(rule: Rule) -> bool {
     matches!(
         rule,
@@ -424,19 +472,15 @@ fn kids(p: Pair<'_, Rule>) -> Vec<Pair<'_, Rule>> {
         .collect()
 }
 
-/// Closing-brace span of a pair whose text ends in `}`.
-fn close_of(p: &Pair<Rule>) -> Span {
-    let s = p.as_span();
-    Span::new(s.end() - 1, s.end())
-}
-
-struct Builder {
+struct Builder<'m> {
     errors: Vec<Diagnostic>,
+    /// Maps offsets of the compacted text pest parses back to the source.
+    map: &'m Compact,
 }
 
-impl Builder {
+impl Builder<'_> {
     fn file(&mut self, p: Pair<Rule>) -> File {
-        let span = span_of(&p);
+        let span = self.span_of(&p);
         let mut inner = p.into_inner();
         let header = self.header(inner.next().expect("header"));
         let mut items = Vec::new();
@@ -454,11 +498,11 @@ impl Builder {
     }
 
     fn header(&mut self, p: Pair<Rule>) -> Header {
-        let span = span_of(&p);
+        let span = self.span_of(&p);
         let k = kids(p);
         Header {
-            name: ident(&k[0]),
-            description: string(&k[1]),
+            name: self.ident(&k[0]),
+            description: self.string(&k[1]),
             span,
         }
     }
@@ -466,22 +510,22 @@ impl Builder {
     fn item(&mut self, p: Pair<Rule>) -> Item {
         match p.as_rule() {
             Rule::vehicle => {
-                let span = span_of(&p);
+                let span = self.span_of(&p);
                 let k = kids(p);
                 let mut b = self.block(k.into_iter().next().expect("block"));
                 b.span = span;
                 Item::Vehicle(b)
             }
             Rule::reference => {
-                let span = span_of(&p);
-                let close = close_of(&p);
+                let span = self.span_of(&p);
+                let close = self.close_of(&p);
                 let limits = kids(p)
                     .into_iter()
                     .map(|l| {
-                        let span = span_of(&l);
+                        let span = self.span_of(&l);
                         let k = kids(l);
                         Limit {
-                            target: ident(&k[0]),
+                            target: self.ident(&k[0]),
                             expr: self.expr(k[1].clone()),
                             span,
                         }
@@ -494,19 +538,19 @@ impl Builder {
                 })
             }
             Rule::estimate => {
-                let span = span_of(&p);
+                let span = self.span_of(&p);
                 let k = kids(p);
                 Item::Estimate(Estimate {
-                    target: ident(&k[0]),
+                    target: self.ident(&k[0]),
                     expr: self.expr(k[1].clone()),
                     span,
                 })
             }
             Rule::let_def => {
-                let span = span_of(&p);
+                let span = self.span_of(&p);
                 let k = kids(p);
                 Item::Let(Let {
-                    name: ident(&k[0]),
+                    name: self.ident(&k[0]),
                     expr: self.expr(k[1].clone()),
                     span,
                 })
@@ -514,7 +558,7 @@ impl Builder {
             Rule::schedule => Item::Schedule(self.schedule(p)),
             Rule::fuzzy => Item::Fuzzy(self.fuzzy(p)),
             Rule::controller => {
-                let span = span_of(&p);
+                let span = self.span_of(&p);
                 let mut inner = p.into_inner();
                 let kw = inner.next().expect("keyword");
                 let kind = if kw.as_rule() == Rule::kw_fuzzy_pid {
@@ -522,7 +566,7 @@ impl Builder {
                 } else {
                     ControllerKind::Pid
                 };
-                let stage = ident(&inner.next().expect("stage"));
+                let stage = self.ident(&inner.next().expect("stage"));
                 let body = self.block(inner.next().expect("block"));
                 Item::Controller(Controller {
                     kind,
@@ -537,14 +581,14 @@ impl Builder {
     }
 
     fn block(&mut self, p: Pair<Rule>) -> Block {
-        let span = span_of(&p);
-        let close = close_of(&p);
+        let span = self.span_of(&p);
+        let close = self.close_of(&p);
         let entries = p
             .into_inner()
             .map(|e| {
-                let span = span_of(&e);
+                let span = self.span_of(&e);
                 let mut inner = e.into_inner();
-                let key = ident(&inner.next().expect("key"));
+                let key = self.ident(&inner.next().expect("key"));
                 let v = inner.next().expect("value");
                 let value = if v.as_rule() == Rule::block {
                     EntryValue::Block(self.block(v))
@@ -562,20 +606,20 @@ impl Builder {
     }
 
     fn schedule(&mut self, p: Pair<Rule>) -> Schedule {
-        let span = span_of(&p);
-        let close = close_of(&p);
+        let span = self.span_of(&p);
+        let close = self.close_of(&p);
         let mut name = None;
         let mut param = None;
         let mut description = None;
         let mut entries = Vec::new();
         for c in kids(p) {
             match c.as_rule() {
-                Rule::ident if name.is_none() => name = Some(ident(&c)),
-                Rule::ident => param = Some(ident(&c)),
-                Rule::string => description = Some(string(&c)),
+                Rule::ident if name.is_none() => name = Some(self.ident(&c)),
+                Rule::ident => param = Some(self.ident(&c)),
+                Rule::string => description = Some(self.string(&c)),
                 Rule::schedule_entries => {
                     for e in c.into_inner() {
-                        let span = span_of(&e);
+                        let span = self.span_of(&e);
                         let mut inner = e.into_inner();
                         let at = self.expr(inner.next().expect("at"));
                         let value = self.value(inner.next().expect("value"));
@@ -599,7 +643,7 @@ impl Builder {
         let inner = p.into_inner().next().expect("value child");
         match inner.as_rule() {
             Rule::vector => {
-                let span = span_of(&inner);
+                let span = self.span_of(&inner);
                 Value::Vector(inner.into_inner().map(|e| self.expr(e)).collect(), span)
             }
             _ => Value::Scalar(self.expr(inner)),
@@ -607,27 +651,27 @@ impl Builder {
     }
 
     fn range(&mut self, p: Pair<Rule>) -> RangeLit {
-        let span = span_of(&p);
+        let span = self.span_of(&p);
         let mut inner = p.into_inner();
         let lo = self.expr(inner.next().expect("lo"));
         let hi = self.expr(inner.next().expect("hi"));
         let unit = inner
             .next()
             .and_then(|u| u.into_inner().next())
-            .map(|u| unit(&u));
+            .map(|u| self.unit(&u));
         RangeLit { lo, hi, unit, span }
     }
 
     fn fuzzy(&mut self, p: Pair<Rule>) -> Fuzzy {
-        let span = span_of(&p);
-        let close = close_of(&p);
+        let span = self.span_of(&p);
+        let close = self.close_of(&p);
         let mut name = None;
         let mut description = None;
         let mut items = Vec::new();
         for c in kids(p) {
             match c.as_rule() {
-                Rule::ident => name = Some(ident(&c)),
-                Rule::string => description = Some(string(&c)),
+                Rule::ident => name = Some(self.ident(&c)),
+                Rule::string => description = Some(self.string(&c)),
                 Rule::input_decl => items.push(FuzzyItem::Input(self.variable(c))),
                 Rule::output_decl => items.push(FuzzyItem::Output(self.variable(c))),
                 Rule::terms_decl => items.push(FuzzyItem::Terms(self.terms(c))),
@@ -637,18 +681,18 @@ impl Builder {
                         Rule::implication_decl => SettingKind::Implication,
                         _ => SettingKind::Aggregation,
                     };
-                    let span = span_of(&c);
+                    let span = self.span_of(&c);
                     let k = kids(c);
                     items.push(FuzzyItem::Setting(Setting {
                         kind,
-                        value: ident(&k[0]),
+                        value: self.ident(&k[0]),
                         span,
                     }));
                 }
                 Rule::defuzzifier_decl => {
-                    let span = span_of(&c);
+                    let span = self.span_of(&c);
                     let k = kids(c);
-                    let method = ident(&k[0]);
+                    let method = self.ident(&k[0]);
                     let resolution = k.get(1).map(|e| self.expr(e.clone()));
                     items.push(FuzzyItem::Defuzzifier(DefuzzifierDecl {
                         method,
@@ -658,8 +702,8 @@ impl Builder {
                 }
                 Rule::rules_table => items.push(FuzzyItem::Table(self.table(c))),
                 Rule::if_rule => {
-                    let span = span_of(&c);
-                    let mut clauses: Vec<Clause> = kids(c).iter().map(clause).collect();
+                    let span = self.span_of(&c);
+                    let mut clauses: Vec<Clause> = kids(c).iter().map(|x| self.clause(x)).collect();
                     let conclusion = clauses.pop().expect("conclusion");
                     items.push(FuzzyItem::If(IfRule {
                         conditions: clauses,
@@ -680,14 +724,14 @@ impl Builder {
     }
 
     fn variable(&mut self, p: Pair<Rule>) -> Variable {
-        let span = span_of(&p);
+        let span = self.span_of(&p);
         let mut name = None;
         let mut expr = None;
         let mut range = None;
         let mut universe = None;
         for c in kids(p) {
             match c.as_rule() {
-                Rule::ident => name = Some(ident(&c)),
+                Rule::ident => name = Some(self.ident(&c)),
                 Rule::expr => expr = Some(self.expr(c)),
                 Rule::range => range = Some(self.range(c)),
                 Rule::universe => {
@@ -707,24 +751,24 @@ impl Builder {
     }
 
     fn terms(&mut self, p: Pair<Rule>) -> Terms {
-        let span = span_of(&p);
+        let span = self.span_of(&p);
         let mut k = kids(p).into_iter().peekable();
         let target = match k.peek() {
-            Some(t) if t.as_rule() == Rule::ident => Some(ident(&k.next().expect("target"))),
+            Some(t) if t.as_rule() == Rule::ident => Some(self.ident(&k.next().expect("target"))),
             _ => None,
         };
         let c = k.next().expect("terms kind");
         let kind = match c.as_rule() {
-            Rule::uniform => TermsKind::Uniform(kids(c).iter().map(ident).collect()),
+            Rule::uniform => TermsKind::Uniform(kids(c).iter().map(|x| self.ident(x)).collect()),
             Rule::term_block => {
-                let close = close_of(&c);
+                let close = self.close_of(&c);
                 let terms = c
                     .into_inner()
                     .map(|t| {
-                        let span = span_of(&t);
+                        let span = self.span_of(&t);
                         let mut inner = t.into_inner();
-                        let name = ident(&inner.next().expect("term name"));
-                        let shape = ident(&inner.next().expect("shape"));
+                        let name = self.ident(&inner.next().expect("term name"));
+                        let shape = self.ident(&inner.next().expect("shape"));
                         let args = inner.map(|a| self.expr(a)).collect();
                         TermDef {
                             name,
@@ -742,29 +786,29 @@ impl Builder {
     }
 
     fn table(&mut self, p: Pair<Rule>) -> RuleTable {
-        let span = span_of(&p);
-        let close = close_of(&p);
+        let span = self.span_of(&p);
+        let close = self.close_of(&p);
         let mut output = None;
         let mut axes = Vec::new();
         let mut header = Vec::new();
         let mut rows = Vec::new();
         for c in kids(p) {
             match c.as_rule() {
-                Rule::ident if output.is_none() => output = Some(ident(&c)),
-                Rule::ident => axes.push(ident(&c)),
-                Rule::table_header => header = c.into_inner().map(|h| ident(&h)).collect(),
+                Rule::ident if output.is_none() => output = Some(self.ident(&c)),
+                Rule::ident => axes.push(self.ident(&c)),
+                Rule::table_header => header = c.into_inner().map(|h| self.ident(&h)).collect(),
                 Rule::table_row => {
-                    let span = span_of(&c);
+                    let span = self.span_of(&c);
                     let mut inner = c.into_inner();
-                    let label = ident(&inner.next().expect("label"));
+                    let label = self.ident(&inner.next().expect("label"));
                     let mut cells = Vec::new();
                     let mut cell_spans = Vec::new();
                     for cell in inner {
-                        cell_spans.push(span_of(&cell));
+                        cell_spans.push(self.span_of(&cell));
                         cells.push(if cell.as_rule() == Rule::blank {
                             None
                         } else {
-                            Some(ident(&cell))
+                            Some(self.ident(&cell))
                         });
                     }
                     rows.push(TableRow {
@@ -788,8 +832,8 @@ impl Builder {
     }
 
     fn allocate(&mut self, p: Pair<Rule>) -> Allocate {
-        let span = span_of(&p);
-        let close = close_of(&p);
+        let span = self.span_of(&p);
+        let close = self.close_of(&p);
         let mut inner = p.into_inner().skip(1).peekable();
         let first = inner.next().expect("allocate kind");
         if first.as_rule() == Rule::kw_equal {
@@ -800,7 +844,7 @@ impl Builder {
         }
         let mut items = Vec::new();
         for c in inner {
-            let ispan = span_of(&c);
+            let ispan = self.span_of(&c);
             let kind = match c.as_rule() {
                 Rule::weights_decl => {
                     let inner: Vec<_> = c.into_inner().skip(1).collect();
@@ -831,8 +875,8 @@ impl Builder {
                         .into_inner()
                         .skip(1)
                         .filter_map(|b| match b.as_rule() {
-                            Rule::kw_motor => Some((BoundKind::Motor, span_of(&b))),
-                            Rule::kw_friction => Some((BoundKind::Friction, span_of(&b))),
+                            Rule::kw_motor => Some((BoundKind::Motor, self.span_of(&b))),
+                            Rule::kw_friction => Some((BoundKind::Friction, self.span_of(&b))),
                             _ => None,
                         })
                         .collect();
@@ -924,7 +968,7 @@ impl Builder {
         let mut power = None;
         for c in p.into_inner() {
             match c.as_rule() {
-                Rule::neg => negs.push(span_of(&c)),
+                Rule::neg => negs.push(self.span_of(&c)),
                 _ => power = Some(self.power(c)),
             }
         }
@@ -942,7 +986,7 @@ impl Builder {
             let mut operand = None;
             for c in ex.into_inner() {
                 match c.as_rule() {
-                    Rule::neg => negs.push(span_of(&c)),
+                    Rule::neg => negs.push(self.span_of(&c)),
                     _ => operand = Some(self.postfix(c)),
                 }
             }
@@ -973,13 +1017,13 @@ impl Builder {
         match inner.next() {
             None => base,
             Some(idx) => {
-                let ispan = span_of(&idx);
+                let ispan = self.span_of(&idx);
                 let int = idx.into_inner().next().expect("integer");
                 let index = match int.as_str().parse::<usize>() {
                     Ok(i) => i,
                     Err(_) => {
                         self.errors.push(
-                            Diagnostic::new(span_of(&int).range(), "index too large")
+                            Diagnostic::new(self.span_of(&int).range(), "index too large")
                                 .with_label("not a component index"),
                         );
                         0
@@ -999,7 +1043,7 @@ impl Builder {
     }
 
     fn primary(&mut self, p: Pair<Rule>) -> Expr {
-        let span = span_of(&p);
+        let span = self.span_of(&p);
         let kind = match p.as_rule() {
             Rule::quantity => {
                 let mut inner = p.into_inner();
@@ -1008,16 +1052,16 @@ impl Builder {
                 let value = text.parse::<f64>().unwrap_or(f64::NAN);
                 if !value.is_finite() {
                     self.errors.push(
-                        Diagnostic::new(span_of(&num).range(), "number out of range")
+                        Diagnostic::new(self.span_of(&num).range(), "number out of range")
                             .with_label("not a finite 64-bit float"),
                     );
                 }
-                let unit = inner.next().map(|u| unit(&u));
+                let unit = inner.next().map(|u| self.unit(&u));
                 ExprKind::Number { value, text, unit }
             }
             Rule::path => {
                 let mut inner = p.into_inner();
-                let name = ident(&inner.next().expect("name"));
+                let name = self.ident(&inner.next().expect("name"));
                 match inner.next() {
                     None => ExprKind::Name(name),
                     Some(suffix) if suffix.as_rule() == Rule::call_args => {
@@ -1025,7 +1069,7 @@ impl Builder {
                         ExprKind::Call { func: name, args }
                     }
                     Some(suffix) => {
-                        let wheel = ident(&suffix.into_inner().next().expect("wheel"));
+                        let wheel = self.ident(&suffix.into_inner().next().expect("wheel"));
                         ExprKind::Wheel {
                             signal: name,
                             wheel,
@@ -1099,58 +1143,83 @@ fn depth_capped(e: &Expr) -> bool {
     false
 }
 
-fn ident(p: &Pair<Rule>) -> Ident {
-    Ident {
-        name: p.as_str().to_string(),
-        span: span_of(p),
-    }
-}
-
-fn unit(p: &Pair<Rule>) -> Unit {
-    Unit {
-        text: p.as_str().to_string(),
-        span: span_of(p),
-    }
-}
-
-fn clause(p: &Pair<Rule>) -> Clause {
-    let k: Vec<_> = p
-        .clone()
-        .into_inner()
-        .filter(|c| !is_keyword(c.as_rule()))
-        .collect();
-    Clause {
-        variable: ident(&k[0]),
-        term: ident(&k[1]),
-        span: span_of(p),
-    }
-}
-
-fn string(p: &Pair<Rule>) -> Str {
-    let raw = p
-        .clone()
-        .into_inner()
-        .next()
-        .map(|i| i.as_str().to_string())
-        .unwrap_or_default();
-    let mut text = String::new();
-    let mut chars = raw.chars();
-    while let Some(c) = chars.next() {
-        if c == '\\' {
-            match chars.next() {
-                Some('n') => text.push('\n'),
-                Some('t') => text.push('\t'),
-                Some(other) => text.push(other),
-                None => {}
-            }
+impl Builder<'_> {
+    /// The span of a pair in the source, without the whitespace pest skipped after its last
+    /// token (`a ~ b?` skips whitespace before trying `b`, even when `b` is absent). The
+    /// compacted text has no comments and single whitespace characters, so one is all there is.
+    fn span_of(&self, p: &Pair<Rule>) -> Span {
+        let s = p.as_span();
+        let trailing = s.as_str().ends_with([' ', '\n']);
+        let end = s.end() - usize::from(trailing && s.end() > s.start());
+        let start = self.map.source_offset(s.start());
+        let end = if end == s.start() {
+            start
         } else {
-            text.push(c);
+            self.map.source_end(end)
+        };
+        Span::new(start, end.max(start))
+    }
+
+    /// Closing-brace span of a pair whose text ends in `}`.
+    fn close_of(&self, p: &Pair<Rule>) -> Span {
+        let s = p.as_span();
+        let start = self.map.source_offset(s.end() - 1);
+        Span::new(start, start + 1)
+    }
+
+    fn ident(&self, p: &Pair<Rule>) -> Ident {
+        Ident {
+            name: p.as_str().to_string(),
+            span: self.span_of(p),
         }
     }
-    Str {
-        text,
-        raw,
-        span: span_of(p),
+
+    fn unit(&self, p: &Pair<Rule>) -> Unit {
+        Unit {
+            text: p.as_str().to_string(),
+            span: self.span_of(p),
+        }
+    }
+
+    fn clause(&self, p: &Pair<Rule>) -> Clause {
+        let k: Vec<_> = p
+            .clone()
+            .into_inner()
+            .filter(|c| !is_keyword(c.as_rule()))
+            .collect();
+        Clause {
+            variable: self.ident(&k[0]),
+            term: self.ident(&k[1]),
+            span: self.span_of(p),
+        }
+    }
+
+    fn string(&self, p: &Pair<Rule>) -> Str {
+        let raw = p
+            .clone()
+            .into_inner()
+            .next()
+            .map(|i| i.as_str().to_string())
+            .unwrap_or_default();
+        let mut text = String::new();
+        let mut chars = raw.chars();
+        while let Some(c) = chars.next() {
+            if c == '\\' {
+                match chars.next() {
+                    Some('n') => text.push('\n'),
+                    Some('t') => text.push('\t'),
+                    Some(other) => text.push(other),
+                    None => {}
+                }
+            } else {
+                text.push(c);
+            }
+        }
+        Str {
+            text,
+            raw,
+            span: self.span_of(p),
+        }
     }
 }
 
