@@ -104,9 +104,9 @@ fn low_mu_traction_is_bounded_by_the_tyre_peak() {
     let mut controller = Baseline::with_slip_limit(0.1);
     let mut scenario = straight(5.0, 0.2, 8.0);
     scenario.speed = 5.0;
-    scenario.speed_profile = SpeedProfile::Braking {
+    scenario.speed_profile = SpeedProfile::Ramp {
         start_time: 0.0,
-        deceleration: -10.0,
+        rate: 10.0,
         final_speed: 40.0,
     };
     let run = sim::run(&scenario, &mut controller);

@@ -113,14 +113,14 @@ fn valid_names() -> String {
 pub enum SpeedProfile {
     /// Hold the initial speed.
     Constant,
-    /// Hold the initial speed until `start_time`, then fall at `deceleration` (m/s², positive)
-    /// down to `final_speed`.
-    Braking {
-        /// When the demand starts to fall (s).
+    /// Hold the initial speed until `start_time`, then change at `rate` (m/s², negative to slow
+    /// down) until the demand reaches `final_speed`, and hold that.
+    Ramp {
+        /// When the demand starts to change (s).
         start_time: f64,
-        /// Rate of fall (m/s²).
-        deceleration: f64,
-        /// Lowest demand (m/s).
+        /// Rate of change (m/s²).
+        rate: f64,
+        /// Where the demand stops (m/s).
         final_speed: f64,
     },
 }
@@ -168,13 +168,17 @@ impl Scenario {
     pub fn speed_demand(&self, time: f64) -> f64 {
         match self.speed_profile {
             SpeedProfile::Constant => self.speed,
-            SpeedProfile::Braking {
+            SpeedProfile::Ramp {
                 start_time,
-                deceleration,
+                rate,
                 final_speed,
             } => {
-                let fallen = self.speed - deceleration * (time - start_time).max(0.0);
-                fallen.max(final_speed.min(self.speed))
+                let ramped = self.speed + rate * (time - start_time).max(0.0);
+                if rate < 0.0 {
+                    ramped.max(final_speed)
+                } else {
+                    ramped.min(final_speed)
+                }
             }
         }
     }
@@ -322,10 +326,10 @@ pub fn scenario(name: &str, overrides: &Overrides) -> Result<Scenario, ScenarioE
                     left: mu_low,
                     right: mu_high,
                 },
-                speed_profile: SpeedProfile::Braking {
+                speed_profile: SpeedProfile::Ramp {
                     start_time,
-                    deceleration: BRAKING_DECELERATION,
-                    final_speed: BRAKING_FINAL_SPEED,
+                    rate: -BRAKING_DECELERATION,
+                    final_speed: BRAKING_FINAL_SPEED.min(speed),
                 },
                 end: End::Time(duration),
                 max_time: duration + 1.0,
