@@ -297,7 +297,8 @@ fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index:
     out.push('\n');
 }
 
-/// The closest candidate to `name` by edit distance, if it is close enough to be a typo.
+/// The closest candidate to `name` by edit distance, if it is close enough to be a typo
+/// (at most a third of the longer name's characters, at least one).
 pub fn did_you_mean<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
@@ -306,7 +307,9 @@ pub fn did_you_mean<'a>(
     for c in candidates {
         let d = edit_distance(&name.to_lowercase(), &c.to_lowercase());
         let limit = (name.chars().count().max(c.chars().count()) / 3).max(1);
-        if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
+        // Ties go to the alphabetically first candidate, so the answer never depends on the
+        // order the candidates come in (they often come from a hash map).
+        if d <= limit && best.is_none_or(|(bd, bc)| d < bd || (d == bd && c < bc)) {
             best = Some((d, c));
         }
     }
