@@ -313,7 +313,14 @@ impl<'a> Simulation<'a> {
             && self.ay.is_finite();
         let spun_out = !healthy;
         if spun_out {
+            // Keep the last finite state and accelerations: the run is over, and what a caller
+            // reads afterwards stays finite.
             self.state = start;
+            if !(self.ax.is_finite() && self.ay.is_finite() && self.beta_dot.is_finite()) {
+                self.ax = 0.0;
+                self.ay = 0.0;
+                self.beta_dot = 0.0;
+            }
         }
         self.finished = self.reached_end || spun_out || self.steps >= self.max_steps;
         sample
