@@ -107,6 +107,9 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
     if needs.centroid {
         out.extend(centroid_support());
     }
+    for table in &needs.samples {
+        out.extend(table.tokens.clone());
+    }
 
     if let Some(speed) = &strategy.speed {
         let ident = quote::format_ident!("SPEED_GAINS");

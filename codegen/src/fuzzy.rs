@@ -180,10 +180,44 @@ pub fn sample_points(universe: [f64; 2], resolution: u32) -> Vec<f64> {
 }
 
 /// What the crate root must provide for the emitted systems.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Debug, Default)]
 pub struct Needs {
-    /// The shared `CentroidSample` type and the `activate` and `centroid` functions.
+    /// The shared `activate` and `centroid` functions.
     pub centroid: bool,
+    /// Centroid sample tables, shared by every system with the same output universe,
+    /// resolution and terms (the three Δk systems of Table 2 have one between them).
+    pub samples: Vec<SharedSamples>,
+}
+
+/// One crate-root table of centroid samples.
+#[derive(Debug)]
+pub struct SharedSamples {
+    /// The output universe, resolution and terms, as raw bits.
+    key: Vec<u64>,
+    ident: Ident,
+    /// The `const` item itself.
+    pub tokens: TokenStream,
+}
+
+/// The bits that decide a centroid sample table.
+fn samples_key(universe: [f64; 2], resolution: u32, terms: &[Membership]) -> Vec<u64> {
+    let mut key = vec![
+        universe[0].to_bits(),
+        universe[1].to_bits(),
+        u64::from(resolution),
+    ];
+    for term in terms {
+        let (tag, values): (u64, Vec<f64>) = match *term {
+            Membership::Triangle { a, b, c } => (0, vec![a, b, c]),
+            Membership::Trapezoid { a, b, c, d } => (1, vec![a, b, c, d]),
+            Membership::Gaussian { mean, sigma } => (2, vec![mean, sigma]),
+            Membership::ShoulderLeft { a, b } => (3, vec![a, b]),
+            Membership::ShoulderRight { a, b } => (4, vec![a, b]),
+        };
+        key.push(tag);
+        key.extend(values.iter().map(|v| v.to_bits()));
+    }
+    key
 }
 
 /// The emitted module of one fuzzy system, and the function to call it.
@@ -281,7 +315,7 @@ pub fn fuzzy_module(
             if matches!(system.defuzzifier, Defuzzifier::Centroid { .. }) {
                 needs.centroid = true;
             }
-            specialised(system, layout, &chains, &args, &mut names)?
+            specialised(system, layout, &chains, &args, &mut names, root, needs)?
         }
         _ => general(system, &args, &mut names)?,
     };
@@ -386,6 +420,8 @@ fn centroid_items(
     system: &FuzzySystem,
     resolution: u32,
     names: &mut Namer,
+    root: &mut Namer,
+    needs: &mut Needs,
 ) -> (TokenStream, Vec<Ident>) {
     let output = &system.output;
     let xs = sample_points(output.universe, resolution);
@@ -460,10 +496,36 @@ fn centroid_items(
         Literal::usize_unsuffixed(width),
         Literal::usize_unsuffixed(segments.len()),
     );
+    let terms: Vec<Membership> = output.terms.iter().map(|t| t.membership).collect();
+    let key = samples_key(output.universe, resolution, &terms);
+    let shared = match needs.samples.iter().find(|s| s.key == key) {
+        Some(existing) => existing.ident.clone(),
+        None => {
+            let ident = root.ident(
+                &format!("{}_{}_samples", system.name, output.name),
+                Case::Screaming,
+            );
+            let doc = format!(
+                " Centroid sample points `x_i = lo + (i + ½)·dx` of the output universe [{}, {}] \
+                 ({resolution} samples, midpoint rule), each with the memberships of the output \
+                 terms that are non-zero there (see each system's `SEGMENTS`). Shared by every \
+                 system with this output partition.",
+                output.universe[0], output.universe[1]
+            );
+            needs.samples.push(SharedSamples {
+                key,
+                ident: ident.clone(),
+                tokens: quote! {
+                    #[doc = #doc]
+                    const #ident: [(f64, [f64; #width_lit]); #n_lit] = [#(#rows),*];
+                },
+            });
+            ident
+        }
+    };
     items.extend(quote! {
-        /// The centroid's sample points `x_i = lo + (i + ½)·dx` of the output universe
-        /// (midpoint rule), each with the memberships of the output terms of its segment.
-        const SAMPLES: [(f64, [f64; #width_lit]); #n_lit] = [#(#rows),*];
+        /// The centroid's samples (shared with every system of the same output partition).
+        const SAMPLES: &[(f64, [f64; #width_lit]); #n_lit] = &super::#shared;
         /// Runs `[first, end)` of consecutive samples with the same non-zero output terms.
         const SEGMENTS: [([usize; 2], [usize; #width_lit]); #segments_lit] = [#(#segment_rows),*];
     });
@@ -497,6 +559,8 @@ fn specialised(
     chains: &[Vec<f64>],
     args: &[Ident],
     names: &mut Namer,
+    root: &mut Namer,
+    needs: &mut Needs,
 ) -> Result<TokenStream, Error> {
     let inputs: Vec<InputItems> = (0..system.inputs.len())
         .map(|k| input_items(system, k, &chains[k], names))
@@ -525,7 +589,7 @@ fn specialised(
     };
     let (cell_type, term_idents) = match centroid {
         Some(resolution) => {
-            let (tokens, idents) = centroid_items(system, resolution, names);
+            let (tokens, idents) = centroid_items(system, resolution, names, root, needs);
             items.extend(tokens);
             items.extend(quote! {
                 /// Implication: how a rule's strength shapes its consequent term.
@@ -648,7 +712,7 @@ fn specialised(
             body.extend(quote! {
                 let mut activation = [0.0; #n_terms];
                 #activations
-                let crisp = super::centroid(&SAMPLES, &SEGMENTS, &activation, IMPLICATION, OUTPUT.universe);
+                let crisp = super::centroid(SAMPLES, &SEGMENTS, &activation, IMPLICATION, OUTPUT.universe);
                 affine(crisp, #universe_range)
             });
         }

@@ -197,13 +197,21 @@ mod tests {
             "impl yawc_runtime::Controller for Controller",
             "pub mod correction",
             "fn stability_terms(x: f64) -> (usize, [f64; 2])",
-            "const SAMPLES: [(f64, [f64; 2]); 100]",
+            "const DKP_OUT_SAMPLES: [(f64, [f64; 2]); 100] = [",
         ] {
             assert!(text.contains(needle), "missing {needle}");
         }
         for banned in [".unwrap()", ".expect(", "panic!", "unsafe ", "Vec<", "Box<"] {
             assert!(!text.contains(banned), "generated code contains {banned}");
         }
+    }
+
+    #[test]
+    fn systems_with_one_output_partition_share_their_samples() {
+        let text = generate_lib_rs(&testing::paper_like(), "0123").expect("generates");
+        assert_eq!(text.matches("const DKP_OUT_SAMPLES").count(), 1);
+        assert_eq!(text.matches("= &super::DKP_OUT_SAMPLES;").count(), 3);
+        assert_eq!(text.matches("= &super::CORRECTION_K_SAMPLES;").count(), 1);
     }
 
     #[test]
