@@ -221,3 +221,31 @@ fn plots_are_written_as_svg() {
         Err(sim::PlotError::NoRuns)
     ));
 }
+
+#[test]
+fn non_finite_torques_are_ignored_by_the_plant() {
+    // A controller that returns NaN and infinite torques: the simulator treats them as zero
+    // torque (the motors cannot deliver them), so the car coasts through the course.
+    struct Broken(bool);
+    impl yawc_runtime::Controller for Broken {
+        fn reset(&mut self) {}
+        fn step(&mut self, _: &yawc_runtime::Sensors, _: f64) -> yawc_runtime::Command {
+            self.0 = !self.0;
+            let bad = if self.0 { f64::NAN } else { f64::INFINITY };
+            yawc_runtime::Command {
+                torque: [bad, -bad, bad, 0.0],
+                ..yawc_runtime::Command::default()
+            }
+        }
+    }
+    let scenario = sim::scenario("dlc-dry", &Overrides::default()).unwrap();
+    let run = sim::run(&scenario, &mut Broken(false));
+    assert!(run.metrics.reached_end);
+    assert!(run
+        .trace
+        .samples
+        .iter()
+        .all(|s| s.torque == [0.0; 4] && s.sensors.vx.is_finite()));
+    // Coasting 195 m from 60 km/h loses speed to drag and rolling resistance only.
+    assert!(run.metrics.final_speed < scenario.speed && run.metrics.final_speed > 14.0);
+}
