@@ -3,7 +3,7 @@
 //! It stands in for the paper's CarSim: a planar body (v_x, v_y, γ, x, y, ψ) with four wheel
 //! spins ([`plant`]), combined-slip Magic Formula tyres ([`tyre`]), in-wheel motors with the
 //! Table 3 envelope ([`motor`]), μ per wheel from its position ([`road`]), the ISO 3888-1 course
-//! ([`course`]), a preview driver ([`driver`]) and the built-in manoeuvres ([`scenario`]). It
+//! ([`course`]), a preview driver ([`driver`]) and the built-in manoeuvres ([`mod@scenario`]). It
 //! drives any [`Controller`] at a fixed control period and grades the run ([`metrics`]).
 //!
 //! # One control period
