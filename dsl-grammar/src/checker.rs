@@ -1708,7 +1708,7 @@ impl<'a> Checker<'a> {
             );
         }
         let universe = self.universe(v).unwrap_or(range);
-        let terms = self.terms_for(v, default_terms, universe);
+        let terms = self.terms_for(v, default_terms, universe, true);
         ir::FuzzyInput {
             name: v.name.name.clone(),
             expr,
@@ -1727,7 +1727,7 @@ impl<'a> Checker<'a> {
             .range_lit(&v.range, "the output range")
             .unwrap_or(([0.0, 1.0], Dim::Any));
         let universe = self.universe(v).unwrap_or(range);
-        let terms = self.terms_for(v, default_terms, universe);
+        let terms = self.terms_for(v, default_terms, universe, false);
         (
             ir::FuzzyOutput {
                 name: v.name.name.clone(),
@@ -1817,6 +1817,7 @@ impl<'a> Checker<'a> {
         v: &'a ast::Variable,
         default_terms: Option<&'a ast::Terms>,
         universe: [f64; 2],
+        is_input: bool,
     ) -> Vec<ir::Term> {
         let Some(t) = default_terms else {
             self.err(
@@ -1904,6 +1905,17 @@ impl<'a> Checker<'a> {
                             name: td.name.name.clone(),
                             membership: m,
                         });
+                    }
+                }
+                // An input value no term covers fires no rule. (A gap in the output universe
+                // only narrows what the output can reach, which may be intended.)
+                if is_input && out.len() == terms.len() {
+                    if let Some((a, b)) = coverage_gap(&out, universe) {
+                        self.err(
+                            Diagnostic::new(r(t.span), format!("the terms of `{}` leave a gap", v.name.name))
+                                .with_label(format!("no term covers ({}, {})", show(a), show(b)))
+                                .with_hint("no rule can fire for inputs in the gap; widen a neighbouring term or add one"),
+                        );
                     }
                 }
             }
@@ -2906,6 +2918,31 @@ impl<'a> Checker<'a> {
             }
         }
     }
+}
+
+/// The first stretch of the universe where every membership is zero, if any (single points
+/// between two shoulders do not count).
+fn coverage_gap(terms: &[ir::Term], universe: [f64; 2]) -> Option<(f64, f64)> {
+    let mut supports: Vec<(f64, f64)> = terms
+        .iter()
+        .map(|t| match t.membership {
+            ir::Membership::Triangle { a, c, .. } => (a, c),
+            ir::Membership::Trapezoid { a, d, .. } => (a, d),
+            ir::Membership::Gaussian { .. } => (f64::NEG_INFINITY, f64::INFINITY),
+            ir::Membership::ShoulderLeft { b, .. } => (f64::NEG_INFINITY, b),
+            ir::Membership::ShoulderRight { a, .. } => (a, f64::INFINITY),
+        })
+        .collect();
+    supports.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let eps = 1e-9 * (universe[1] - universe[0]);
+    let mut covered = universe[0];
+    for (lo, hi) in supports {
+        if lo > covered + eps && covered < universe[1] {
+            return Some((covered, lo.min(universe[1])));
+        }
+        covered = covered.max(hi);
+    }
+    (covered < universe[1] - eps).then_some((covered, universe[1]))
 }
 
 /// A short rendering of an argument for hints.
