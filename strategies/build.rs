@@ -20,6 +20,25 @@ fn main() {
         eprintln!("error: {e}");
         std::process::exit(1);
     }
+
+    // The code generator's own fixtures (shapes no shipped strategy uses: general fuzzy
+    // kernel, weighted average, one-input systems, every stage omitted) are compiled too, so
+    // the differential tests cover every form the generator emits.
+    let fixtures_dir = manifest_dir.join("../codegen/tests/fixtures");
+    println!("cargo:rerun-if-changed={}", fixtures_dir.display());
+    let fixtures_out = out_dir.join("codegen_fixtures");
+    let fixtures =
+        match yawc_codegen::compile_strategies(&strategy_files(&fixtures_dir), &fixtures_out) {
+            Ok(compiled) => compiled,
+            Err(e) => {
+                eprintln!("error: {e}");
+                std::process::exit(1);
+            }
+        };
+    if let Err(e) = yawc_codegen::write_boxed_registry(&fixtures, &fixtures_out, "registry.rs") {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
 }
 
 /// The `.yaw` files directly in `dir`, sorted by name so the output order is fixed; none (or a

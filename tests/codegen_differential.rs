@@ -18,7 +18,8 @@ fn pair(source: &str) -> (Interpreter, Box<dyn Controller + Send>) {
     let strategy = yawc_dsl::compile(source).expect("shipped strategies check");
     let hash = yawc_dsl::sha256_hex(source.as_bytes());
     let generated = yawc_strategies::by_source_hash(&hash)
-        .expect("every strategies/*.yaw is compiled into yawc-strategies");
+        .or_else(|| yawc_strategies::codegen_fixtures::by_source_hash(&hash))
+        .expect("every strategies/*.yaw and codegen fixture is compiled into yawc-strategies");
     (Interpreter::new(&strategy), generated())
 }
 
@@ -54,7 +55,9 @@ impl Controller for Lockstep {
 fn every_strategy_matches_the_interpreter_on_every_scenario() {
     let sources = strategy_sources();
     assert!(sources.len() >= 3, "the paper's three strategies exist");
-    for (file, source) in &sources {
+    let fixtures = fixture_sources();
+    assert!(fixtures.len() >= 2, "the codegen fixtures exist");
+    for (file, source) in sources.iter().chain(&fixtures) {
         for spec in scenarios() {
             let scenario = scenario(spec.name, &Overrides::default()).expect("built-in scenario");
             let (interpreter, generated) = pair(source);
@@ -85,7 +88,7 @@ fn every_strategy_matches_the_interpreter_on_every_scenario() {
 
 #[test]
 fn every_strategy_matches_the_interpreter_on_random_sensor_sequences() {
-    for (file, source) in &strategy_sources() {
+    for (file, source) in strategy_sources().iter().chain(&fixture_sources()) {
         for seed in 0..8u64 {
             let (mut interpreter, mut generated) = pair(source);
             let mut rng = Rng(0xd1ff_0000 + seed);
@@ -148,31 +151,60 @@ fn probe_values(range: [f64; 2], peaks: &[f64]) -> Vec<f64> {
     values
 }
 
-/// Compares a generated two-input `infer` with the interpreter's general kernel on the cross
-/// product of probe values of both inputs, and on random pairs.
-fn check_two_input_system(source: &str, system_name: &str, infer: fn(f64, f64) -> f64) {
+/// Physical values at the term peaks of input `k` (the affine range → universe map inverted).
+fn physical_peaks(system: &yawc_dsl::ir::FuzzySystem, k: usize) -> Vec<f64> {
+    let input = &system.inputs[k];
+    input
+        .terms
+        .iter()
+        .map(|t| t.membership.centre())
+        .map(|u| {
+            input.range[0]
+                + (u - input.universe[0]) * (input.range[1] - input.range[0])
+                    / (input.universe[1] - input.universe[0])
+        })
+        .collect()
+}
+
+/// The strategy of `source` and the index of its fuzzy system `name`.
+fn find_system(source: &str, name: &str) -> (yawc_dsl::ir::Strategy, usize) {
     let strategy = yawc_dsl::compile(source).expect("shipped strategies check");
     let index = strategy
         .fuzzy
         .iter()
-        .position(|s| s.name == system_name)
+        .position(|s| s.name == name)
         .expect("the system exists");
+    (strategy, index)
+}
+
+/// Compares a generated one-input `infer` with the interpreter's general kernel.
+fn check_one_input_system(source: &str, system_name: &str, infer: fn(f64) -> f64) {
+    let (strategy, index) = find_system(source, system_name);
+    let system = &strategy.fuzzy[index];
+    assert_eq!(system.inputs.len(), 1);
+    let mut interpreter = Interpreter::new(&strategy);
+    let mut xs = probe_values(system.inputs[0].range, &physical_peaks(system, 0));
+    let mut rng = Rng(0x0e1e_0001);
+    let r = system.inputs[0].range;
+    xs.extend((0..20_000).map(|_| rng.uniform(r[0], r[1])));
+    for x in xs {
+        let expected = interpreter.evaluate_fuzzy(index, &[x]).expect("one input");
+        let actual = infer(x);
+        assert_eq!(
+            expected.to_bits(),
+            actual.to_bits(),
+            "{system_name}({x:e}): interpreter {expected:e}, generated {actual:e}"
+        );
+    }
+}
+
+/// Compares a generated two-input `infer` with the interpreter's general kernel on the cross
+/// product of probe values of both inputs, and on random pairs.
+fn check_two_input_system(source: &str, system_name: &str, infer: fn(f64, f64) -> f64) {
+    let (strategy, index) = find_system(source, system_name);
     let system = &strategy.fuzzy[index];
     assert_eq!(system.inputs.len(), 2);
-    // Physical values at the term peaks: invert the affine range → universe map.
-    let physical_peaks = |k: usize| -> Vec<f64> {
-        let input = &system.inputs[k];
-        input
-            .terms
-            .iter()
-            .map(|t| t.membership.centre())
-            .map(|u| {
-                input.range[0]
-                    + (u - input.universe[0]) * (input.range[1] - input.range[0])
-                        / (input.universe[1] - input.universe[0])
-            })
-            .collect()
-    };
+    let physical_peaks = |k: usize| physical_peaks(system, k);
     let xs = probe_values(system.inputs[0].range, &physical_peaks(0));
     let ys = probe_values(system.inputs[1].range, &physical_peaks(1));
     let mut interpreter = Interpreter::new(&strategy);
@@ -229,4 +261,13 @@ fn ordinary_fuzzy_systems_match_the_general_kernel() {
     check_two_input_system(&source, "dkp", yawc_strategies::ordinary::dkp::infer);
     check_two_input_system(&source, "dki", yawc_strategies::ordinary::dki::infer);
     check_two_input_system(&source, "dkd", yawc_strategies::ordinary::dkd::infer);
+}
+
+#[test]
+fn fixture_fuzzy_systems_match_the_general_kernel() {
+    let source = std::fs::read_to_string(fixture_path("shapes.yaw")).expect("shapes.yaw");
+    use yawc_strategies::codegen_fixtures::shapes;
+    check_one_input_system(&source, "correction", shapes::correction::infer);
+    check_one_input_system(&source, "dkp", shapes::dkp::infer);
+    check_two_input_system(&source, "dkd", shapes::dkd::infer);
 }

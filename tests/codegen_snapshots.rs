@@ -6,7 +6,7 @@
 
 mod codegen_support;
 
-use codegen_support::strategy_sources;
+use codegen_support::{fixture_sources, strategy_sources};
 
 fn generate(source: &str) -> String {
     let (strategy, checked) = yawc_dsl::check(source).expect("shipped strategies check");
@@ -30,8 +30,16 @@ fn generated_lib_rs_of_every_strategy() {
 }
 
 #[test]
+fn generated_lib_rs_of_every_codegen_fixture() {
+    insta::glob!("../codegen/tests/fixtures", "*.yaw", |path| {
+        let source = std::fs::read_to_string(path).expect("fixture readable");
+        insta::assert_snapshot!("fixture_lib_rs", generate_redacted(&source));
+    });
+}
+
+#[test]
 fn codegen_is_deterministic() {
-    for (file, source) in strategy_sources() {
+    for (file, source) in strategy_sources().into_iter().chain(fixture_sources()) {
         let first = generate(&source);
         let second = generate(&source.clone());
         assert!(first == second, "{file}: two runs gave different bytes");

@@ -580,9 +580,13 @@ fn specialised(
     items.extend(quote! {
         #[doc = #output_doc]
         pub const OUTPUT: Scaling = #output_scaling;
-        /// Rule strength: AND of the antecedent memberships.
-        const AND: AndOp = #and;
     });
+    if let Grid::Table { .. } = layout {
+        items.extend(quote! {
+            /// Rule strength: AND of the antecedent memberships.
+            const AND: AndOp = #and;
+        });
+    }
     let centroid = match system.defuzzifier {
         Defuzzifier::Centroid { resolution } => Some(resolution),
         Defuzzifier::WeightedAverage => None,

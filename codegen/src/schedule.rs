@@ -50,8 +50,18 @@ pub fn schedule_fn(schedule: &Schedule, name: &Ident) -> TokenStream {
         let components = (0..width).map(|c| {
             let v0 = schedule.values[i - 1].get(c).copied().unwrap_or(f64::NAN);
             let v1 = schedule.values[i].get(c).copied().unwrap_or(f64::NAN);
-            let (v0_lit, rise) = (float(v0), float(v1 - v0));
-            quote!(#v0_lit + #rise * t)
+            let v0_lit = float(v0);
+            // Multiplying by ±1 is exact, so `v0 ± t` is the kernel's `v0 + (v1 − v0)·t` bit
+            // for bit (and what clippy wants to read).
+            let rise = v1 - v0;
+            if rise == 1.0 {
+                quote!(#v0_lit + t)
+            } else if rise == -1.0 {
+                quote!(#v0_lit - t)
+            } else {
+                let rise = float(rise);
+                quote!(#v0_lit + #rise * t)
+            }
         });
         arms.push(quote! {
             if x <= #x1_lit {

@@ -106,7 +106,7 @@ pub fn controller(
             });
         }
         None => body.extend(quote! {
-            let fx_des = 0.0;
+            let fx_des: f64 = 0.0;
         }),
     }
     match &strategy.yaw_moment {
@@ -162,8 +162,8 @@ pub fn controller(
             );
         }
         None => body.extend(quote! {
-            let correction = 1.0;
-            let mz_des = 0.0;
+            let correction: f64 = 1.0;
+            let mz_des: f64 = 0.0;
         }),
     }
     let uses_previous_torque = match &strategy.allocation {

@@ -17,6 +17,18 @@ extern crate alloc;
 include!(concat!(env!("OUT_DIR"), "/yawc_strategies.rs"));
 include!(concat!(env!("OUT_DIR"), "/registry.rs"));
 
+/// The code generator's test fixtures (`codegen/tests/fixtures/*.yaw`), compiled the same way:
+/// forms of generated code no shipped strategy needs, kept here so every `cargo test` compiles
+/// them and the differential tests can run them. Not for use by the CLI.
+#[doc(hidden)]
+pub mod codegen_fixtures {
+    include!(concat!(
+        env!("OUT_DIR"),
+        "/codegen_fixtures/yawc_strategies.rs"
+    ));
+    include!(concat!(env!("OUT_DIR"), "/codegen_fixtures/registry.rs"));
+}
+
 /// One strategy compiled into this crate.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Compiled {

@@ -16,9 +16,24 @@ pub fn strategy_path(file: &str) -> PathBuf {
 
 /// Every `strategies/*.yaw`, sorted, with its text.
 pub fn strategy_sources() -> Vec<(String, String)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("strategies");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .expect("strategies/ exists")
+    yaw_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("strategies"))
+}
+
+/// The code generator's fixtures `codegen/tests/fixtures/*.yaw`, sorted, with their text.
+pub fn fixture_sources() -> Vec<(String, String)> {
+    yaw_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("codegen/tests/fixtures"))
+}
+
+/// `codegen/tests/fixtures/<file>` of this checkout.
+pub fn fixture_path(file: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("codegen/tests/fixtures")
+        .join(file)
+}
+
+fn yaw_files(dir: &Path) -> Vec<(String, String)> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("the directory exists")
         .filter_map(Result::ok)
         .map(|e| e.path())
         .filter(|p| p.extension().is_some_and(|e| e == "yaw"))
