@@ -431,6 +431,7 @@ fn is_keyword(rule: Rule) -> bool {
             | Rule::kw_universe
             | Rule::kw_terms
             | Rule::kw_uniform
+            | Rule::kw_triangles
             | Rule::kw_and
             | Rule::kw_implication
             | Rule::kw_aggregation
