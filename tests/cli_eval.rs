@@ -22,13 +22,12 @@ fn eval(file: &Path, system: &str, stdin: &str) -> Output {
         .stderr(Stdio::piped())
         .spawn()
         .expect("yawc runs");
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(stdin.as_bytes())
-        .unwrap();
-    child.wait_with_output().unwrap()
+    if let Some(mut pipe) = child.stdin.take() {
+        // yawc may reject its arguments and exit before reading stdin; the broken pipe that
+        // then meets this write is expected, and the exit status below is what is asserted.
+        let _ = pipe.write_all(stdin.as_bytes());
+    }
+    child.wait_with_output().expect("yawc exits")
 }
 
 fn text(bytes: &[u8]) -> String {
