@@ -894,3 +894,113 @@ pub fn centroid_support() -> TokenStream {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::uniform_terms;
+
+    fn memberships(terms: &[yawc_dsl::ir::Term]) -> Vec<Membership> {
+        terms.iter().map(|t| t.membership).collect()
+    }
+
+    #[test]
+    fn a_uniform_partition_is_a_chain_split_at_its_inner_peaks() {
+        let boundaries = chain(&memberships(&uniform_terms(-3.0, 3.0))).expect("a chain");
+        assert_eq!(boundaries, vec![-2.0, -1.0, 0.0, 1.0, 2.0]);
+    }
+
+    #[test]
+    fn overlapping_or_degenerate_terms_are_not_a_chain() {
+        let gaussian = [
+            Membership::ShoulderLeft { a: -1.0, b: 0.0 },
+            Membership::Gaussian {
+                mean: 0.0,
+                sigma: 0.3,
+            },
+            Membership::ShoulderRight { a: 0.0, b: 1.0 },
+        ];
+        assert_eq!(chain(&gaussian), None);
+        // A triangle reaching past its neighbour's peak overlaps three terms at once.
+        let wide = [
+            Membership::ShoulderLeft { a: -1.0, b: 0.0 },
+            Membership::Triangle {
+                a: -1.0,
+                b: 0.0,
+                c: 2.0,
+            },
+            Membership::ShoulderRight { a: 0.0, b: 1.0 },
+        ];
+        assert_eq!(chain(&wide), None);
+        // A vertical edge (a = b) is 1 at its foot, where the chain argument needs 0.
+        let vertical = [
+            Membership::Triangle {
+                a: -1.0,
+                b: -1.0,
+                c: 0.0,
+            },
+            Membership::Triangle {
+                a: -1.0,
+                b: 0.0,
+                c: 1.0,
+            },
+        ];
+        assert_eq!(chain(&vertical), None);
+        // A right shoulder anywhere but last is unbounded to the right.
+        let misplaced = [
+            Membership::ShoulderRight { a: -1.0, b: 0.0 },
+            Membership::Triangle {
+                a: -1.0,
+                b: 0.0,
+                c: 1.0,
+            },
+        ];
+        assert_eq!(chain(&misplaced), None);
+        assert_eq!(
+            chain(&[Membership::Triangle {
+                a: 0.0,
+                b: 1.0,
+                c: 2.0
+            }]),
+            None
+        );
+    }
+
+    #[test]
+    fn on_each_cell_only_its_two_terms_are_non_zero() {
+        let terms = memberships(&uniform_terms(-0.1, 0.1));
+        let boundaries = chain(&terms).expect("a chain");
+        let kernels: Vec<MembershipFn> = terms.iter().map(kernel_membership).collect();
+        for i in -1100..=1100 {
+            let x = f64::from(i) * 1e-4;
+            let cell = boundaries.iter().take_while(|&&b| x >= b).count();
+            for (j, k) in kernels.iter().enumerate() {
+                if j != cell && j != cell + 1 {
+                    assert_eq!(k.degree(x), 0.0, "term {j} at {x} (cell {cell})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rule_grids_are_recognised_in_either_orientation() {
+        let strategy = crate::testing::paper_like();
+        // The correction table is written rows = μ (input 1), the Δk tables rows = e (input 0).
+        assert_eq!(grid(&strategy.fuzzy[0]), Some(Grid::Table { rows: 1 }));
+        assert_eq!(grid(&strategy.fuzzy[1]), Some(Grid::Table { rows: 0 }));
+        let mut holes = strategy.fuzzy[1].clone();
+        holes.rules.pop();
+        assert_eq!(grid(&holes), None);
+        let mut shuffled = strategy.fuzzy[1].clone();
+        shuffled.rules.swap(0, 1);
+        assert_eq!(grid(&shuffled), None);
+    }
+
+    #[test]
+    fn sample_points_are_the_kernels_midpoints() {
+        let xs = sample_points([-3.0, 3.0], 100);
+        assert_eq!(xs.len(), 100);
+        assert_eq!(xs[0], -3.0 + 0.5 * 0.06);
+        assert_eq!(sample_points([0.0, 1.0], 0), vec![0.5]);
+    }
+}
