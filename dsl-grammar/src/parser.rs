@@ -20,6 +20,8 @@ struct YawParser;
 pub const MAX_NESTING: usize = 32;
 /// Deepest expression tree accepted (operators in one chain count one level each).
 pub const MAX_EXPR_DEPTH: usize = 100;
+/// Most operands in one flat chain of operators (far beyond any depth it could pass with).
+const MAX_CHAIN: usize = 100_000;
 
 /// Parse a whole file; the first syntax error stops parsing.
 pub fn parse(source: &str) -> Result<File, Diagnostics> {
@@ -335,18 +337,11 @@ fn describe(rule: Rule) -> Option<&'static str> {
         Rule::unit | Rule::unit_factor | Rule::unit_name | Rule::bad_unit | Rule::range_unit => {
             "a unit"
         }
-        Rule::expr
-        | Rule::term
-        | Rule::unary
-        | Rule::power
-        | Rule::postfix
-        | Rule::path
-        | Rule::paren
-        | Rule::exponent => "an expression",
+        Rule::expr | Rule::path | Rule::paren => "an expression",
         Rule::call_args => "`(`",
         Rule::wheel_ref => "`.`",
         Rule::neg => "`-`",
-        Rule::add_op | Rule::mul_op | Rule::pow_op => "an operator",
+        Rule::infix => "an operator",
         Rule::value | Rule::vector => "a value",
         Rule::range => "a range `[lo, hi]`",
         Rule::block => "`{`",
@@ -472,6 +467,9 @@ fn kids(p: Pair<'_, Rule>) -> Vec<Pair<'_, Rule>> {
         .filter(|c| !is_keyword(c.as_rule()))
         .collect()
 }
+
+/// One operand of a flat operator chain with the minus signs written before it.
+type Operand = (Vec<Span>, Expr);
 
 struct Builder<'m> {
     errors: Vec<Diagnostic>,
@@ -907,139 +905,135 @@ impl Builder<'_> {
     // Expressions
 
     fn expr(&mut self, p: Pair<Rule>) -> Expr {
-        let e = self.sum(p);
-        if depth(&e) > MAX_EXPR_DEPTH {
-            self.errors.push(
-                Diagnostic::new(e.span.range(), "expression too deeply nested")
-                    .with_label(format!("more than {MAX_EXPR_DEPTH} levels of operators"))
-                    .with_hint("split the expression into `let` definitions"),
-            );
-            return Expr {
-                kind: ExprKind::Number {
-                    value: 0.0,
-                    text: "0".into(),
-                    unit: None,
-                },
-                span: e.span,
-            };
+        let span = self.span_of(&p);
+        let e = match self.chain(p) {
+            Some(e) if depth(&e) <= MAX_EXPR_DEPTH => return e,
+            Some(e) => e.span,
+            None => span,
+        };
+        self.errors.push(
+            Diagnostic::new(e.range(), "expression too deeply nested")
+                .with_label(format!("more than {MAX_EXPR_DEPTH} levels of operators"))
+                .with_hint("split the expression into `let` definitions"),
+        );
+        Expr {
+            kind: ExprKind::Number {
+                value: 0.0,
+                text: "0".into(),
+                unit: None,
+            },
+            span: e,
         }
-        e
     }
 
-    /// Fold a chain `operand (op operand)*` to the left, giving up (with a diagnostic) past
-    /// [`MAX_EXPR_DEPTH`] so the tree stays shallow enough for recursive passes.
-    fn sum(&mut self, p: Pair<Rule>) -> Expr {
-        let mut inner = p.into_inner();
-        let mut acc = self.term(inner.next().expect("term"));
-        while let Some(op) = inner.next() {
-            let rhs = self.term(inner.next().expect("term"));
-            let op = if op.as_str() == "+" {
-                BinOp::Add
-            } else {
-                BinOp::Sub
-            };
-            acc = binary(op, acc, rhs);
-            if depth_capped(&acc) {
-                return acc;
-            }
-        }
-        acc
-    }
-
-    fn term(&mut self, p: Pair<Rule>) -> Expr {
-        let mut inner = p.into_inner();
-        let mut acc = self.unary(inner.next().expect("unary"));
-        while let Some(op) = inner.next() {
-            let rhs = self.unary(inner.next().expect("unary"));
-            let op = if op.as_str() == "*" {
-                BinOp::Mul
-            } else {
-                BinOp::Div
-            };
-            acc = binary(op, acc, rhs);
-            if depth_capped(&acc) {
-                return acc;
-            }
-        }
-        acc
-    }
-
-    fn unary(&mut self, p: Pair<Rule>) -> Expr {
-        let mut negs = Vec::new();
-        let mut power = None;
+    /// The flat chain of an `expr` pair as a tree; `None` when it is absurdly long.
+    fn chain(&mut self, p: Pair<Rule>) -> Option<Expr> {
+        // Operands with the minus signs before them, and the operators between them.
+        let mut operands: Vec<Operand> = Vec::new();
+        let mut ops: Vec<BinOp> = Vec::new();
+        let mut negs: Vec<Span> = Vec::new();
         for c in p.into_inner() {
             match c.as_rule() {
-                Rule::neg => negs.push(self.span_of(&c)),
-                _ => power = Some(self.power(c)),
-            }
-        }
-        wrap_negs(negs, power.expect("power"))
-    }
-
-    fn power(&mut self, p: Pair<Rule>) -> Expr {
-        // operand (^ exponent)*, right-associative; each exponent may carry leading minus signs.
-        let mut inner = p.into_inner();
-        let base = self.postfix(inner.next().expect("postfix"));
-        let mut chain: Vec<(Vec<Span>, Expr)> = Vec::new();
-        while inner.next().is_some() {
-            let ex = inner.next().expect("exponent");
-            let mut negs = Vec::new();
-            let mut operand = None;
-            for c in ex.into_inner() {
-                match c.as_rule() {
-                    Rule::neg => negs.push(self.span_of(&c)),
-                    _ => operand = Some(self.postfix(c)),
+                Rule::neg => {
+                    if negs.len() <= MAX_EXPR_DEPTH {
+                        negs.push(self.span_of(&c));
+                    }
+                }
+                Rule::infix => ops.push(match c.as_str() {
+                    "+" => BinOp::Add,
+                    "-" => BinOp::Sub,
+                    "*" => BinOp::Mul,
+                    "/" => BinOp::Div,
+                    _ => BinOp::Pow,
+                }),
+                Rule::index => {
+                    // `-W(mu)[0]` is `-(W(mu)[0])`: the signs stay with the indexed operand.
+                    let (signs, base) = operands.pop().expect("an index follows an operand");
+                    let indexed = self.index(base, c);
+                    operands.push((signs, indexed));
+                }
+                _ => {
+                    let operand = self.primary(c);
+                    operands.push((std::mem::take(&mut negs), operand));
+                    if operands.len() > MAX_CHAIN {
+                        return None;
+                    }
                 }
             }
-            chain.push((negs, operand.expect("exponent operand")));
-            if chain.len() > MAX_EXPR_DEPTH {
+        }
+        // `^` chains first (right-associative; an exponent's minus signs apply to the rest of
+        // the chain), then unary minus, then `* /` and `+ -` folded to the left.
+        let mut units: Vec<Expr> = Vec::new();
+        let mut unit_ops: Vec<BinOp> = Vec::new();
+        let rest = operands
+            .into_iter()
+            .zip(ops.iter().copied().map(Some).chain([None]));
+        let mut pending: Vec<(Operand, Option<BinOp>)> = Vec::new();
+        for (operand, op) in rest {
+            pending.push((operand, op));
+            if op == Some(BinOp::Pow) {
+                if pending.len() > MAX_EXPR_DEPTH + 1 {
+                    return None;
+                }
+                continue;
+            }
+            let mut run = std::mem::take(&mut pending).into_iter().rev();
+            let ((mut acc_negs, mut acc), last_op) = run.next().expect("a run has an operand");
+            for ((n, lhs), _) in run {
+                acc = binary(BinOp::Pow, lhs, wrap_negs(acc_negs, acc));
+                acc_negs = n;
+            }
+            units.push(wrap_negs(acc_negs, acc));
+            if let Some(op) = last_op {
+                unit_ops.push(op);
+            }
+        }
+        let mut units = units.into_iter();
+        let mut term = units.next()?;
+        let mut sum: Option<(Expr, BinOp)> = None;
+        for (op, unit) in unit_ops.into_iter().zip(units) {
+            match op {
+                BinOp::Mul | BinOp::Div => term = binary(op, term, unit),
+                _ => {
+                    let left = match sum.take() {
+                        None => term,
+                        Some((s, sop)) => binary(sop, s, term),
+                    };
+                    sum = Some((left, op));
+                    term = unit;
+                }
+            }
+            if depth_capped(&term) || sum.as_ref().is_some_and(|(s, _)| depth_capped(s)) {
                 break;
             }
         }
-        let mut operands: Vec<Expr> = vec![base];
-        let mut negs_before: Vec<Vec<Span>> = vec![Vec::new()];
-        for (n, e) in chain {
-            negs_before.push(n);
-            operands.push(e);
-        }
-        let mut acc = operands.pop().expect("operand");
-        let mut acc_negs = negs_before.pop().expect("negs");
-        while let Some(lhs) = operands.pop() {
-            let rhs = wrap_negs(acc_negs, acc);
-            acc = binary(BinOp::Pow, lhs, rhs);
-            acc_negs = negs_before.pop().expect("negs");
-        }
-        wrap_negs(acc_negs, acc)
+        Some(match sum {
+            None => term,
+            Some((s, sop)) => binary(sop, s, term),
+        })
     }
 
-    fn postfix(&mut self, p: Pair<Rule>) -> Expr {
-        let mut inner = p.into_inner();
-        let base = self.primary(inner.next().expect("primary"));
-        match inner.next() {
-            None => base,
-            Some(idx) => {
-                let ispan = self.span_of(&idx);
-                let int = idx.into_inner().next().expect("integer");
-                let index = match int.as_str().parse::<usize>() {
-                    Ok(i) => i,
-                    Err(_) => {
-                        self.errors.push(
-                            Diagnostic::new(self.span_of(&int).range(), "index too large")
-                                .with_label("not a component index"),
-                        );
-                        0
-                    }
-                };
-                let span = base.span.to(ispan);
-                Expr {
-                    kind: ExprKind::Index {
-                        base: Box::new(base),
-                        index,
-                        index_span: ispan,
-                    },
-                    span,
-                }
+    fn index(&mut self, base: Expr, idx: Pair<Rule>) -> Expr {
+        let ispan = self.span_of(&idx);
+        let int = idx.into_inner().next().expect("integer");
+        let index = match int.as_str().parse::<usize>() {
+            Ok(i) => i,
+            Err(_) => {
+                self.errors.push(
+                    Diagnostic::new(self.span_of(&int).range(), "index too large")
+                        .with_label("not a component index"),
+                );
+                0
             }
+        };
+        let span = base.span.to(ispan);
+        Expr {
+            kind: ExprKind::Index {
+                base: Box::new(base),
+                index,
+                index_span: ispan,
+            },
+            span,
         }
     }
 
