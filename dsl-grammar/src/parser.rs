@@ -1244,6 +1244,43 @@ mod tests {
         assert!(parse(&src).is_err());
     }
 
+    /// The tree of `let a = SRC`, fully parenthesised.
+    fn tree(src: &str) -> String {
+        fn show(e: &Expr) -> String {
+            match &e.kind {
+                ExprKind::Number { text, .. } => text.clone(),
+                ExprKind::Name(n) => n.name.clone(),
+                ExprKind::Wheel { signal, wheel } => format!("{}.{}", signal.name, wheel.name),
+                ExprKind::Call { func, args } => format!(
+                    "{}({})",
+                    func.name,
+                    args.iter().map(show).collect::<Vec<_>>().join(", ")
+                ),
+                ExprKind::Index { base, index, .. } => format!("{}[{index}]", show(base)),
+                ExprKind::Neg(x) => format!("(-{})", show(x)),
+                ExprKind::Paren(x) => format!("[{}]", show(x)),
+                ExprKind::Binary(op, a, b) => format!("({} {} {})", show(a), op.symbol(), show(b)),
+            }
+        }
+        let f = parse(&format!("strategy x \"\"\nlet a = {src}\n")).unwrap();
+        let Item::Let(l) = &f.items[0] else {
+            panic!("a let")
+        };
+        show(&l.expr)
+    }
+
+    #[test]
+    fn operators_have_the_usual_precedence() {
+        assert_eq!(tree("1 - 2 - 3"), "((1 - 2) - 3)");
+        assert_eq!(tree("a + b * c - d / e"), "((a + (b * c)) - (d / e))");
+        assert_eq!(tree("a * b ^ c ^ d"), "(a * (b ^ (c ^ d)))");
+        assert_eq!(tree("-a ^ 2 * -b"), "((-(a ^ 2)) * (-b))");
+        assert_eq!(tree("a ^ -b ^ c"), "(a ^ (-(b ^ c)))");
+        assert_eq!(tree("-W(mu)[1] + fz.fl"), "((-W(mu)[1]) + fz.fl)");
+        assert_eq!(tree("(a + b) * min(c, -d)"), "([(a + b)] * min(c, (-d)))");
+        assert_eq!(tree("2 m^2 * x"), "(2 * x)");
+    }
+
     #[test]
     fn power_is_right_associative_and_binds_tighter_than_minus() {
         let f = parse("strategy x \"\" let a = -2^-3^4").unwrap();
