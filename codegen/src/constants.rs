@@ -19,16 +19,13 @@ pub fn float(value: f64) -> TokenStream {
         };
     }
     let magnitude = value.abs();
-    let repr = if magnitude != 0.0 && !(1e-5..1e16).contains(&magnitude) {
-        format!("{magnitude:e}")
+    // Rust's float `Display` is the shortest decimal that round-trips; proc-macro2 prints the
+    // same (adding `.0` to integral values). Exponent form keeps extreme magnitudes short.
+    let literal = if magnitude != 0.0 && !(1e-5..1e16).contains(&magnitude) {
+        syn::LitFloat::new(&format!("{magnitude:e}"), Span::call_site()).token()
     } else {
-        let mut plain = magnitude.to_string();
-        if !plain.contains('.') {
-            plain.push_str(".0");
-        }
-        plain
+        proc_macro2::Literal::f64_unsuffixed(magnitude)
     };
-    let literal = syn::LitFloat::new(&repr, Span::call_site());
     if value.is_sign_negative() {
         quote!(-#literal)
     } else {
