@@ -24,7 +24,7 @@ struct Cli {
 enum Command {
     /// Check strategy files; diagnostics go to stderr.
     Check(cmd::check::Args),
-    /// Print strategy files in the canonical layout (or, with --check, report files that differ).
+    /// Rewrite strategy files in the canonical layout (with --check, only name the files that differ).
     Fmt(cmd::fmt::Args),
     /// Evaluate one fuzzy system on CSV rows read from stdin.
     Eval(cmd::eval::Args),

@@ -254,11 +254,14 @@ pub struct Pid {
     pub kp: f64,
     pub ki: f64,
     pub kd: f64,
-    /// |∫e dt| is clamped to this (error units · s); `f64::INFINITY` when unlimited.
+    /// |∫e dt| is clamped to this (error units · s); `f64::INFINITY` when unlimited
+    /// (`null` in JSON).
+    #[serde(with = "unlimited")]
     pub integrator_limit: f64,
     /// Time constant of the derivative filter (s); 0 means the raw backward difference.
     pub derivative_filter: f64,
-    /// |output| is clamped to this; `f64::INFINITY` when unlimited.
+    /// |output| is clamped to this; `f64::INFINITY` when unlimited (`null` in JSON).
+    #[serde(with = "unlimited")]
     pub output_limit: f64,
 }
 
@@ -540,5 +543,45 @@ impl Wheel {
             Wheel::Rl => "rl",
             Wheel::Rr => "rr",
         }
+    }
+}
+
+/// Serde for limits where `f64::INFINITY` means "no limit": JSON has no infinity, so it is
+/// written as `null` and `null` is read back as infinity.
+mod unlimited {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(limit: &f64, serializer: S) -> Result<S::Ok, S::Error> {
+        if limit.is_infinite() && *limit > 0.0 {
+            serializer.serialize_none()
+        } else {
+            serializer.serialize_some(limit)
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(deserializer)?.unwrap_or(f64::INFINITY))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unlimited_pid_limits_round_trip_through_json() {
+        let pid = Pid {
+            error: Expr::Signal(Signal::Vx),
+            kp: 1.0,
+            ki: 0.0,
+            kd: 0.0,
+            integrator_limit: f64::INFINITY,
+            derivative_filter: 0.0,
+            output_limit: 4500.0,
+        };
+        let json = serde_json::to_string(&pid).expect("serialises");
+        assert!(json.contains("\"integrator_limit\":null"), "{json}");
+        let back: Pid = serde_json::from_str(&json).expect("deserialises");
+        assert_eq!(back, pid);
     }
 }
