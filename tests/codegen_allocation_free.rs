@@ -1,30 +1,44 @@
 //! The generated `step` allocates nothing: checked with a counting global allocator.
 //!
-//! This file holds a single test so no other test allocates concurrently.
+//! The counter is per thread, so the test harness's own threads (output capture, timers)
+//! cannot make the count flaky; the file still holds a single test.
 
 mod codegen_support;
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use codegen_support::{random_dt, random_sensors, Rng};
 use yawc_runtime::{Controller, Sensors};
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread (const-initialised, no destructor: reading it never
+    /// allocates).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count_one() {
+    // During thread teardown the slot may be gone; such allocations are not the test's.
+    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 // SAFETY: forwards every call to the system allocator unchanged; only counts.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count_one();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count_one();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -43,12 +57,12 @@ fn allocations_in_steps<C: Controller>(mut controller: C, seed: u64) -> usize {
         })
         .collect();
     let mut checksum = 0.0;
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for (sensors, dt) in &inputs {
         let command = controller.step(sensors, *dt);
         checksum += command.torque[0];
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert!(checksum.is_finite());
     after - before
 }
@@ -68,9 +82,9 @@ fn generated_step_does_not_allocate() {
         0
     );
     // The counter works: a boxed controller allocates once.
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     let boxed = Box::new(yawc_strategies::adaptive::Controller::new());
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     drop(boxed);
     assert_eq!(after - before, 1);
 }
