@@ -42,7 +42,7 @@ fn adaptive_has_the_names_later_tools_look_up() {
     let names: Vec<&str> = k.inputs.iter().map(|i| i.name.as_str()).collect();
     assert_eq!(names, ["stability", "mu"]);
     assert_eq!(k.output.name, "K");
-    assert_eq!(k.output.range, [0.6, 1.4]);
+    assert_eq!(k.output.range, [0.8, 1.2]);
     for name in ["dkp", "dki", "dkd"] {
         let f = fuzzy(&s, name);
         let names: Vec<&str> = f.inputs.iter().map(|i| i.name.as_str()).collect();

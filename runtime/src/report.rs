@@ -38,7 +38,7 @@ pub const SENSITIVITY_SPEEDS_KMH: [f64; 4] = [50.0, 60.0, 70.0, 80.0];
 pub const SENSITIVITY_MU_LOW: [f64; 3] = [0.1, 0.2, 0.3];
 
 /// Half-widths of the K output range `[1 − w, 1 + w]` of the K sensitivity.
-pub const SENSITIVITY_K_HALF_WIDTH: [f64; 3] = [0.2, 0.4, 0.6];
+pub const SENSITIVITY_K_HALF_WIDTH: [f64; 3] = [0.1, 0.2, 0.4];
 
 /// Factors on the shared yaw-moment gains (base gains and Δk ranges) of the gain sensitivity.
 pub const SENSITIVITY_GAIN_FACTOR: [f64; 3] = [0.5, 1.0, 2.0];
@@ -191,6 +191,18 @@ pub fn with_gain_factor(strategy: &Strategy, factor: f64) -> Option<Strategy> {
     Some(varied)
 }
 
+/// The largest yaw-rate demand of a run relative to what the road can carry in steady
+/// cornering: max over time of `|γ_des| · vx / (μ g)` with the true mean μ under the wheels.
+/// Above 1 the controller asks for more yaw rate than the tyres can give at that speed.
+pub fn peak_yaw_demand_ratio(run: &Run) -> f64 {
+    run.trace
+        .samples
+        .iter()
+        .filter(|s| s.mu_mean > 0.0)
+        .map(|s| (s.command.yaw_rate_des * s.sensors.vx).abs() / (s.mu_mean * sim::GRAVITY))
+        .fold(0.0, f64::max)
+}
+
 fn find<'a>(entries: &'a [Entry], name: &str) -> Option<&'a Entry> {
     entries.iter().find(|e| e.strategy.name == name)
 }
@@ -339,7 +351,10 @@ pub fn write_report(
                 (input.strategies[k].label.as_str(), metrics_of(job))
             })
             .collect();
-        write_scenario(&mut md, name, &rows, dir);
+        let demand: Vec<f64> = (0..per_scenario)
+            .map(|k| peak_yaw_demand_ratio(&runs[plan.main[s * per_scenario + k]]))
+            .collect();
+        write_scenario(&mut md, name, &rows, &demand, dir);
         checks.extend(orderings(name, &rows));
     }
     if !input.ablations.is_empty() && adaptive.is_some() {
@@ -443,19 +458,25 @@ fn fmt_bool(b: bool) -> &'static str {
     }
 }
 
-fn write_scenario(md: &mut String, name: &str, rows: &[(&str, &Metrics)], dir: &Path) {
+fn write_scenario(
+    md: &mut String,
+    name: &str,
+    rows: &[(&str, &Metrics)],
+    demand: &[f64],
+    dir: &Path,
+) {
     let _ = writeln!(md, "## {name}\n");
     let _ = writeln!(
         md,
         "| strategy | γ RMS μ-lim (rad/s) | γ max μ-lim | β RMS μ-lim (rad) | β max μ-lim | \
          γ RMS intent | β RMS intent | path RMS (m) | path max (m) | cones | max \\|β\\| (°) | \
-         outside β–β̇ region (s) | RMS Mz (N·m) | completed |"
+         outside β–β̇ region (s) | RMS Mz (N·m) | peak γ_des / road | completed |"
     );
-    let _ = writeln!(md, "|{}", "---|".repeat(14));
-    for (label, m) in rows {
+    let _ = writeln!(md, "|{}", "---|".repeat(15));
+    for ((label, m), demand) in rows.iter().zip(demand) {
         let _ = writeln!(
             md,
-            "| {label} | {:.4} | {:.4} | {:.5} | {:.5} | {:.4} | {:.5} | {:.3} | {:.3} | {} | {:.2} | {:.2} | {:.0} | {} |",
+            "| {label} | {:.4} | {:.4} | {:.5} | {:.5} | {:.4} | {:.5} | {:.3} | {:.3} | {} | {:.2} | {:.2} | {:.0} | {demand:.2} | {} |",
             m.yaw_rate_rms_error,
             m.yaw_rate_max_error,
             m.sideslip_rms_error,
@@ -471,6 +492,12 @@ fn write_scenario(md: &mut String, name: &str, rows: &[(&str, &Metrics)], dir: &
             fmt_bool(m.completed),
         );
     }
+    let _ = writeln!(
+        md,
+        "\n*peak γ_des / road*: the largest yaw rate the strategy asked for, over what the road \
+         carries in steady cornering at that speed (`|γ_des| vx / (μ g)`, true mean μ); above 1 \
+         the controller demands more than the tyres can give."
+    );
     let by = |n: &str| rows.iter().find(|(l, _)| *l == n).map(|(_, m)| *m);
     if let (Some(o), Some(a)) = (by("ordinary"), by("adaptive")) {
         let paper = if name == "dlc-mu-split" {
