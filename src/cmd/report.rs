@@ -26,9 +26,14 @@ fn strategies_dir() -> PathBuf {
 
 fn entry(path: &Path) -> Result<Entry, load::LoadError> {
     let strategy = load::strategy(path)?;
+    // The report names default strategies by their place in the checkout, not this machine.
+    let shown = path
+        .strip_prefix(env!("CARGO_MANIFEST_DIR"))
+        .unwrap_or(path)
+        .to_path_buf();
     Ok(Entry {
         label: strategy.name.clone(),
-        source: path.to_path_buf(),
+        source: shown,
         strategy,
     })
 }
