@@ -112,6 +112,16 @@
 //! root package's `tests/codegen_differential.rs` checks it on every built-in scenario and on
 //! seeded random, NaN and infinite sensor sequences.
 //!
+//! # Where the time goes
+//!
+//! A generated step of `adaptive` spends about a third of its time in the active-set solve
+//! (the runtime's fixed-size kernel, shared with the interpreter) and most of the rest in the
+//! four 100-sample centroids. Those sums are sequential by construction: adding the samples in
+//! another order (or analytically) would change the rounding and break the bit-for-bit
+//! agreement with the interpreter, so a step cannot get much below the solve plus four
+//! 50-odd-sample sums. `benches/codegen.rs` measures the step next to the interpreter's on the
+//! same closed-loop sensor trace, and the text-to-Rust time.
+//!
 //! # What is not supported
 //!
 //! The `clarabel` allocator needs `std` and heap allocation; a strategy using it gets
