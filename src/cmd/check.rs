@@ -6,6 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use super::load::{self, LoadError};
+
 #[derive(clap::Args)]
 pub struct Args {
     /// Strategy files to check.
@@ -37,37 +39,22 @@ pub fn run(args: Args) -> ExitCode {
 }
 
 fn check_one(path: &Path, print_ir: bool) -> Outcome {
-    let name = path.display().to_string();
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
-        Err(e) => {
-            eprintln!("error: cannot read {name}: {e}");
-            return Outcome::Unreadable;
-        }
+    let strategy = match load::strategy(path) {
+        Ok(strategy) => strategy,
+        Err(LoadError::Unreadable) => return Outcome::Unreadable,
+        Err(LoadError::Invalid) => return Outcome::Diagnostics,
     };
-    let source = match yawc_dsl::source_from_bytes(&bytes) {
-        Ok(s) => s,
-        Err(d) => {
-            eprint!("{}", d.render(&name, &String::from_utf8_lossy(&bytes)));
-            return Outcome::Diagnostics;
-        }
-    };
-    match yawc_dsl::compile(source) {
-        Ok(strategy) => {
-            if print_ir {
-                match serde_json::to_string_pretty(&strategy) {
-                    Ok(json) => println!("{json}"),
-                    Err(e) => {
-                        eprintln!("error: cannot print the IR of {name} as JSON: {e}");
-                        return Outcome::Diagnostics;
-                    }
-                }
+    if print_ir {
+        match serde_json::to_string_pretty(&strategy) {
+            Ok(json) => println!("{json}"),
+            Err(e) => {
+                eprintln!(
+                    "error: cannot print the IR of {} as JSON: {e}",
+                    path.display()
+                );
+                return Outcome::Diagnostics;
             }
-            Outcome::Valid
-        }
-        Err(d) => {
-            eprint!("{}", d.render(&name, source));
-            Outcome::Diagnostics
         }
     }
+    Outcome::Valid
 }

@@ -36,15 +36,8 @@ pub fn run(args: Args) -> ExitCode {
 
 fn execute(args: &Args, input: impl BufRead, mut output: impl Write) -> Result<(), String> {
     let display = args.file.display().to_string();
-    let bytes = std::fs::read(&args.file).map_err(|e| format!("cannot read {display}: {e}"))?;
-    let source = yawc_dsl::source_from_bytes(&bytes).map_err(|d| {
-        eprint!("{}", d.render(&display, &String::from_utf8_lossy(&bytes)));
-        String::new()
-    })?;
-    let strategy = yawc_dsl::compile(source).map_err(|d| {
-        eprint!("{}", d.render(&display, source));
-        String::new()
-    })?;
+    // load has already put its message on stderr; the empty error adds none.
+    let strategy = super::load::strategy(&args.file).map_err(|_| String::new())?;
     let Some(index) = strategy.fuzzy.iter().position(|f| f.name == args.fuzzy) else {
         let names: Vec<&str> = strategy.fuzzy.iter().map(|f| f.name.as_str()).collect();
         return Err(format!(

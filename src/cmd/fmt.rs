@@ -8,6 +8,8 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use super::load::{self, LoadError};
+
 #[derive(clap::Args)]
 pub struct Args {
     /// Strategy files to format.
@@ -28,20 +30,12 @@ pub fn run(args: Args) -> ExitCode {
 
 fn format_one(path: &Path, check: bool) -> u8 {
     let name = path.display().to_string();
-    let bytes = match std::fs::read(path) {
-        Ok(b) => b,
-        Err(e) => {
-            eprintln!("error: cannot read {name}: {e}");
-            return 2;
-        }
+    let source = match load::source(path) {
+        Ok(text) => text,
+        Err(LoadError::Unreadable) => return 2,
+        Err(LoadError::Invalid) => return 1,
     };
-    let source = match yawc_dsl::source_from_bytes(&bytes) {
-        Ok(s) => s,
-        Err(d) => {
-            eprint!("{}", d.render(&name, &String::from_utf8_lossy(&bytes)));
-            return 1;
-        }
-    };
+    let source = source.as_str();
     let formatted = match yawc_dsl::format(source) {
         Ok(f) => f,
         Err(d) => {

@@ -29,11 +29,15 @@ pub fn source(path: &Path) -> Result<String, LoadError> {
     }
 }
 
-/// The checked strategy of `path`, or its diagnostics rendered to stderr.
-pub fn strategy(path: &Path) -> Result<Strategy, LoadError> {
-    let text = source(path)?;
-    yawc_dsl::compile(&text).map_err(|d| {
-        eprint!("{}", d.render(&path.display().to_string(), &text));
+/// `text` (the source of `path`) checked, or its diagnostics rendered to stderr.
+pub fn compile(path: &Path, text: &str) -> Result<Strategy, LoadError> {
+    yawc_dsl::compile(text).map_err(|d| {
+        eprint!("{}", d.render(&path.display().to_string(), text));
         LoadError::Invalid
     })
+}
+
+/// The checked strategy of `path`, or its diagnostics rendered to stderr.
+pub fn strategy(path: &Path) -> Result<Strategy, LoadError> {
+    compile(path, &source(path)?)
 }

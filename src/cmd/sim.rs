@@ -17,6 +17,8 @@ use yawc_runtime::interp::Interpreter;
 use yawc_runtime::sim::{self, Overrides, Run, Scenario};
 use yawc_runtime::Controller;
 
+use super::load;
+
 #[derive(clap::Args)]
 pub struct Args {
     /// Strategy files to simulate.
@@ -143,27 +145,12 @@ fn compile_all(files: &[PathBuf]) -> Result<Vec<Entry>, String> {
     let mut entries = Vec::with_capacity(files.len());
     let mut failed = false;
     for file in files {
-        let display = file.display().to_string();
-        let bytes = match std::fs::read(file) {
-            Ok(bytes) => bytes,
-            Err(e) => {
-                eprintln!("error: cannot read {display}: {e}");
-                failed = true;
-                continue;
-            }
+        let Ok(text) = load::source(file) else {
+            failed = true;
+            continue;
         };
-        let source = match yawc_dsl::source_from_bytes(&bytes) {
-            Ok(source) => source,
-            Err(diagnostics) => {
-                eprint!(
-                    "{}",
-                    diagnostics.render(&display, &String::from_utf8_lossy(&bytes))
-                );
-                failed = true;
-                continue;
-            }
-        };
-        match yawc_dsl::compile(source) {
+        let source = text.as_str();
+        match load::compile(file, source) {
             Ok(strategy) => {
                 let mut name = strategy.name.clone();
                 let mut n = 1;
@@ -178,10 +165,7 @@ fn compile_all(files: &[PathBuf]) -> Result<Vec<Entry>, String> {
                     source_hash: yawc_dsl::sha256_hex(source.as_bytes()),
                 });
             }
-            Err(diagnostics) => {
-                eprint!("{}", diagnostics.render(&display, source));
-                failed = true;
-            }
+            Err(_) => failed = true,
         }
     }
     if failed {
