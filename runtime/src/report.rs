@@ -251,41 +251,42 @@ pub fn write_report(
             });
         }
     }
-    let mut sensitivity_cases: Vec<(String, String, Overrides, Vec<Strategy>)> = Vec::new();
+    let mut sensitivity_cases: Vec<SensitivityCase> = Vec::new();
     if pair.len() == 2 {
         let strategies: Vec<Strategy> = pair.iter().map(|e| e.strategy.clone()).collect();
         for kmh in SENSITIVITY_SPEEDS_KMH {
-            let overrides = Overrides {
-                speed: Some(kmh / 3.6),
-                ..Overrides::default()
-            };
-            sensitivity_cases.push((
-                "speed".into(),
-                format!("{kmh:.0} km/h"),
-                overrides,
-                strategies.clone(),
-            ));
+            sensitivity_cases.push(SensitivityCase {
+                kind: "speed",
+                value: format!("{kmh:.0} km/h"),
+                overrides: Overrides {
+                    speed: Some(kmh / 3.6),
+                    ..Overrides::default()
+                },
+                strategies: strategies.clone(),
+                scenarios: &["dlc-mu-split"],
+            });
         }
         for mu_low in SENSITIVITY_MU_LOW {
-            let overrides = Overrides {
-                mu_low: Some(mu_low),
-                ..Overrides::default()
-            };
-            sensitivity_cases.push((
-                "low-side μ".into(),
-                format!("{mu_low:.1}"),
-                overrides,
-                strategies.clone(),
-            ));
+            sensitivity_cases.push(SensitivityCase {
+                kind: "low-side μ",
+                value: format!("{mu_low:.1}"),
+                overrides: Overrides {
+                    mu_low: Some(mu_low),
+                    ..Overrides::default()
+                },
+                strategies: strategies.clone(),
+                scenarios: &["dlc-mu-split"],
+            });
         }
         for w in SENSITIVITY_K_HALF_WIDTH {
             if let Some(varied) = with_correction_range(&pair[1].strategy, w) {
-                sensitivity_cases.push((
-                    "K range".into(),
-                    format!("[{:.1}, {:.1}]", 1.0 - w, 1.0 + w),
-                    Overrides::default(),
-                    vec![pair[0].strategy.clone(), varied],
-                ));
+                sensitivity_cases.push(SensitivityCase {
+                    kind: "K range",
+                    value: format!("[{:.1}, {:.1}]", 1.0 - w, 1.0 + w),
+                    overrides: Overrides::default(),
+                    strategies: vec![pair[0].strategy.clone(), varied],
+                    scenarios: &ABLATION_SCENARIOS,
+                });
             }
         }
         for factor in SENSITIVITY_GAIN_FACTOR {
@@ -294,28 +295,24 @@ pub fn write_report(
                 .map(|s| with_gain_factor(s, factor))
                 .collect();
             if let Some(varied) = varied {
-                sensitivity_cases.push((
-                    "yaw-moment gains".into(),
-                    format!("× {factor}"),
-                    Overrides::default(),
-                    varied,
-                ));
+                sensitivity_cases.push(SensitivityCase {
+                    kind: "yaw-moment gains",
+                    value: format!("× {factor}"),
+                    overrides: Overrides::default(),
+                    strategies: varied,
+                    scenarios: &ABLATION_SCENARIOS,
+                });
             }
         }
     }
-    for (kind, _, overrides, strategies) in &sensitivity_cases {
-        let scenarios: &[&str] = if kind == "speed" || kind == "low-side μ" {
-            &["dlc-mu-split"]
-        } else {
-            &ABLATION_SCENARIOS
-        };
+    for case in &sensitivity_cases {
         let mut indices = Vec::new();
-        for name in scenarios {
-            let scenario = sim::scenario(name, overrides)?;
-            for (strategy, label) in strategies.iter().zip(["ordinary", "adaptive"]) {
+        for name in case.scenarios {
+            let scenario = sim::scenario(name, &case.overrides)?;
+            for (strategy, label) in case.strategies.iter().zip(["ordinary", "adaptive"]) {
                 indices.push(jobs.len());
                 jobs.push(Job {
-                    label: format!("{label} ({kind})"),
+                    label: format!("{label} ({})", case.kind),
                     strategy: strategy.clone(),
                     scenario: scenario.clone(),
                 });
@@ -403,6 +400,19 @@ pub fn write_report(
         runs: jobs.len(),
         checks,
     })
+}
+
+/// One row of the sensitivity tables: ordinary and adaptive (in that order), varied alike or
+/// one of them alone, on the scenarios the row is run on.
+struct SensitivityCase {
+    /// The table the row belongs to (its first column's heading).
+    kind: &'static str,
+    /// What was varied, as shown in the row.
+    value: String,
+    overrides: Overrides,
+    /// `[ordinary, adaptive]`.
+    strategies: Vec<Strategy>,
+    scenarios: &'static [&'static str],
 }
 
 /// Indices into the job list, by part of the report.
@@ -657,7 +667,7 @@ fn write_ablation(md: &mut String, labels: &[&str], sources: &[&Path], table: &[
 
 fn write_sensitivity(
     md: &mut String,
-    cases: &[(String, String, Overrides, Vec<Strategy>)],
+    cases: &[SensitivityCase],
     indices: &[Vec<usize>],
     runs: &[Run],
 ) {
@@ -670,24 +680,19 @@ fn write_sensitivity(
          Cells: μ-limited yaw-rate RMS error ordinary → adaptive (reduction), and whether both \
          completed.\n"
     );
-    let mut kind_seen = String::new();
-    for ((kind, value, _, _), idx) in cases.iter().zip(indices) {
-        let scenarios: &[&str] = if kind == "speed" || kind == "low-side μ" {
-            &["dlc-mu-split"]
-        } else {
-            &ABLATION_SCENARIOS
-        };
-        if *kind != kind_seen {
+    let mut kind_seen = "";
+    for (case, idx) in cases.iter().zip(indices) {
+        if case.kind != kind_seen {
             let _ = writeln!(md);
-            let _ = write!(md, "| {kind} |");
-            for s in scenarios {
+            let _ = write!(md, "| {} |", case.kind);
+            for s in case.scenarios {
                 let _ = write!(md, " {s}: γ RMS | β RMS | completed |");
             }
             let _ = writeln!(md);
-            let _ = writeln!(md, "|---|{}", "---|---|---|".repeat(scenarios.len()));
-            kind_seen.clone_from(kind);
+            let _ = writeln!(md, "|---|{}", "---|---|---|".repeat(case.scenarios.len()));
+            kind_seen = case.kind;
         }
-        let _ = write!(md, "| {value} |");
+        let _ = write!(md, "| {} |", case.value);
         for pair in idx.chunks(2) {
             let (o, a) = (&runs[pair[0]].metrics, &runs[pair[1]].metrics);
             let _ = write!(

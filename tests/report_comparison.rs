@@ -1,0 +1,82 @@
+//! `write_report` on ordinary, adaptive and one ablation: every section, and tables that agree
+//! with the metrics the report itself records in `report.json`.
+
+use std::path::{Path, PathBuf};
+
+use yawc_runtime::report::{reduction, write_report, Entry, ReportInput, SCENARIOS};
+
+fn entry(file: &str) -> Entry {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("strategies")
+        .join(file);
+    let text = std::fs::read_to_string(&path).expect("strategy files are readable");
+    let strategy = yawc_dsl::compile(&text).expect("strategy files check cleanly");
+    Entry {
+        label: strategy.name.clone(),
+        source: PathBuf::from(file),
+        strategy,
+    }
+}
+
+#[test]
+fn comparison_report_has_reductions_ablation_and_sensitivity() {
+    let out = std::env::temp_dir().join(format!("yawc-report-comparison-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let input = ReportInput {
+        strategies: vec![entry("ordinary.yaw"), entry("adaptive.yaw")],
+        ablations: vec![entry("ablation/no-correction.yaw")],
+    };
+    let summary = write_report(&input, &out, &|_| {}).expect("report written");
+    // 2 × 4 main runs, (adaptive + 1 ablation) × 3, and the sensitivity rows:
+    // 4 speeds + 3 μ on one scenario, 3 K ranges + 3 gain factors on three, two strategies each.
+    assert_eq!(summary.runs, 8 + 6 + 2 * (4 + 3) + 2 * 3 * (3 + 3));
+    // Without speed-only only the adaptive-vs-ordinary and completion orderings apply.
+    assert_eq!(summary.checks.len(), 8);
+
+    let md = std::fs::read_to_string(&summary.markdown).expect("report.md");
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&summary.json).expect("report.json")).expect("JSON");
+    for (s, scenario) in SCENARIOS.iter().enumerate() {
+        let results = &json["scenarios"][s]["results"];
+        assert_eq!(json["scenarios"][s]["scenario"], *scenario);
+        let metric = |k: usize, key: &str| results[k]["metrics"][key].as_f64().expect(key);
+        assert_eq!(results[0]["strategy"], "ordinary");
+        assert_eq!(results[1]["strategy"], "adaptive");
+        let row = format!(
+            "| μ-limited | {:.1} % | {:.1} % |",
+            reduction(
+                metric(0, "yaw_rate_rms_error"),
+                metric(1, "yaw_rate_rms_error")
+            ),
+            reduction(
+                metric(0, "sideslip_rms_error"),
+                metric(1, "sideslip_rms_error")
+            ),
+        );
+        let section = md
+            .split(&format!("## {scenario}\n"))
+            .nth(1)
+            .expect("a section per scenario");
+        assert!(section.contains(&row), "{scenario}: expected the row {row}");
+    }
+    assert!(md.contains("## Ablation"));
+    assert!(md.contains("| no_correction | "));
+    for (kind, rows) in [
+        ("speed", 4),
+        ("low-side μ", 3),
+        ("K range", 3),
+        ("yaw-moment gains", 3),
+    ] {
+        let table = md
+            .split(&format!("\n| {kind} |"))
+            .nth(1)
+            .unwrap_or_else(|| panic!("a {kind} table"));
+        let body: Vec<&str> = table
+            .lines()
+            .skip(2)
+            .take_while(|l| l.starts_with('|'))
+            .collect();
+        assert_eq!(body.len(), rows, "{kind} rows");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
