@@ -45,6 +45,24 @@ fn dlc_10s(c: &mut Criterion) {
             black_box(sim::run(&scenario, &mut controller).metrics)
         })
     });
+    group.bench_function("plant_heun_10000_steps", |b| {
+        let plant = yawc_runtime::sim::Plant::new(scenario.plant);
+        let input = yawc_runtime::sim::PlantInput {
+            delta_f: 0.02,
+            torque: [20.0; 4],
+            mu: [0.75; 4],
+            fz: scenario.plant.static_wheel_loads(),
+        };
+        b.iter(|| {
+            let mut state = yawc_runtime::sim::PlantState::rolling(16.0, 0.3);
+            for _ in 0..10_000 {
+                state = plant
+                    .integrate(sim::Integrator::Heun, &state, &input, 1e-3)
+                    .0;
+            }
+            black_box(state)
+        })
+    });
     group.bench_function("plant_rk4_10000_steps", |b| {
         let plant = yawc_runtime::sim::Plant::new(scenario.plant);
         let input = yawc_runtime::sim::PlantInput {

@@ -75,14 +75,25 @@ pub fn limited(value: f64, limit: f64, delta_f: f64) -> f64 {
 /// The paper's μ-dependent limits (eq 5): `γ_lim = 0.85 μ g / vx`, `β_lim = atan(0.02 μ g)`.
 /// Used by the simulator to grade every strategy against the same μ-limited reference.
 pub fn paper_limits(mu: f64, vx: f64) -> (f64, f64) {
-    const G: f64 = 9.81;
-    let yaw_rate_limit = if vx > 0.0 {
-        0.85 * mu * G / vx
+    (paper_yaw_rate_limit(mu, vx), paper_sideslip_limit(mu))
+}
+
+/// The yaw-rate half of [`paper_limits`]: `γ_lim = 0.85 μ g / vx`, unlimited at standstill.
+pub fn paper_yaw_rate_limit(mu: f64, vx: f64) -> f64 {
+    if vx > 0.0 {
+        0.85 * mu * PAPER_G / vx
     } else {
         f64::INFINITY
-    };
-    (yaw_rate_limit, libm::atan(0.02 * mu * G))
+    }
 }
+
+/// The sideslip half of [`paper_limits`]: `β_lim = atan(0.02 μ g)`.
+pub fn paper_sideslip_limit(mu: f64) -> f64 {
+    libm::atan(0.02 * mu * PAPER_G)
+}
+
+/// g in the paper's eq 5 (m/s²).
+const PAPER_G: f64 = 9.81;
 
 /// Stage 2 (eqs 4–6): the desired yaw rate and sideslip `(γ_des, β_des)` for speed `vx` and
 /// steer `delta_f`, each limited by [`limited`]; pass `f64::INFINITY` for a missing limit.

@@ -11,7 +11,7 @@
 //! At t_k: the μ under each wheel is read from the road at the contact points, the wheel loads
 //! follow from the accelerations of the previous period, the [`Sensors`] are assembled and the
 //! controller is called; its torques go through the motor envelope and lag, the driver updates
-//! the steer angle, and the plant integrates over the period (RK4, inputs held). The sample of
+//! the steer angle, and the plant integrates over the period (Heun's method by default, inputs held). The sample of
 //! t_k records the state at t_k, what the controller saw and returned, and the tyre forces at
 //! t_k under the applied inputs. Stepping never allocates ([`Simulation::step`]); [`run`]
 //! preallocates its trace.
@@ -69,7 +69,9 @@ pub use course::{Course, DoubleLaneChange, LaneSection};
 pub use driver::{Driver, DriverParams, Steering};
 pub use metrics::{Metrics, MetricsAccumulator};
 pub use motor::{MotorParams, Motors};
-pub use plant::{Plant, PlantInput, PlantParams, PlantRate, PlantState, WheelOutputs, GRAVITY};
+pub use plant::{
+    Integrator, Plant, PlantInput, PlantParams, PlantRate, PlantState, WheelOutputs, GRAVITY,
+};
 pub use plot::{write_plots, PlotError};
 pub use record::{summary_json, write_csv, write_csv_to, write_json, Sample, Trace, CSV_COLUMNS};
 pub use road::{Patch, Road};
@@ -78,7 +80,9 @@ pub use scenario::{
 };
 pub use tyre::{MagicFormula, OperatingPoint, Tyre, TyreForce};
 
-use crate::kernels::reference::{limited, paper_limits, BicycleParams};
+use crate::kernels::reference::{
+    limited, paper_sideslip_limit, paper_yaw_rate_limit, BicycleParams,
+};
 use crate::{Command, Controller, Sensors};
 
 /// Sideslip beyond which a run is abandoned as spun out (rad): 90°.
@@ -112,6 +116,12 @@ pub struct Simulation<'a> {
     metrics: MetricsAccumulator,
     finished: bool,
     reached_end: bool,
+    /// Values the period before already computed and the next one needs again, kept so that
+    /// each is computed once: `(δ_f, sin δ_f, cos δ_f)` of the driver's steer, β of the
+    /// present state, and `(μ, β_lim)` of the grading's eq 5 limit.
+    steer_trig: (f64, f64, f64),
+    beta: f64,
+    sideslip_limit: (f64, f64),
 }
 
 impl<'a> Simulation<'a> {
@@ -135,6 +145,9 @@ impl<'a> Simulation<'a> {
             metrics: MetricsAccumulator::default(),
             finished: scenario.max_steps() == 0,
             reached_end: false,
+            steer_trig: (0.0, 0.0, 1.0),
+            beta: sideslip(scenario.speed, 0.0),
+            sideslip_limit: (f64::NAN, f64::NAN),
         }
     }
 
@@ -142,6 +155,7 @@ impl<'a> Simulation<'a> {
     pub fn with_state(scenario: &'a Scenario, state: PlantState) -> Self {
         Simulation {
             state,
+            beta: sideslip(state.vx, state.vy),
             ..Simulation::new(scenario)
         }
     }
@@ -202,12 +216,12 @@ impl<'a> Simulation<'a> {
 
     fn sensors_at(&self, heading: &(f64, f64)) -> Sensors {
         let s = &self.state;
-        let (_, alpha) = self.plant.slips(s, self.driver.delta_f);
+        let (_, alpha) = self.plant.slips_steered(s, self.steer_sin_cos());
         Sensors {
             vx: s.vx,
             vy: s.vy,
             yaw_rate: s.yaw_rate,
-            beta: sideslip(s.vx, s.vy),
+            beta: self.beta,
             beta_dot: self.beta_dot,
             ax: self.ax,
             ay: self.ay,
@@ -217,6 +231,19 @@ impl<'a> Simulation<'a> {
             mu: self.wheel_mu_at(heading),
             omega: s.omega,
             alpha,
+        }
+    }
+
+    /// `(sin δ_f, cos δ_f)` of the driver's present steer angle.
+    fn steer_sin_cos(&self) -> (f64, f64) {
+        let (delta, sin, cos) = self.steer_trig;
+        if delta.to_bits() == self.driver.delta_f.to_bits() {
+            (sin, cos)
+        } else {
+            (
+                libm::sin(self.driver.delta_f),
+                libm::cos(self.driver.delta_f),
+            )
         }
     }
 
@@ -259,6 +286,7 @@ impl<'a> Simulation<'a> {
             self.time,
             dt,
         );
+        self.steer_trig = (delta_f, libm::sin(delta_f), libm::cos(delta_f));
         let input = PlantInput {
             delta_f,
             torque: self.motors.torque,
@@ -271,10 +299,12 @@ impl<'a> Simulation<'a> {
         let mut outputs = WheelOutputs::default();
         let mut state = start;
         for i in 0..substeps {
+            let integrator = self.scenario.integrator;
             let (next, _, wheel) = if i == 0 {
-                self.plant.rk4_step_oriented(&state, &input, h, heading)
+                self.plant
+                    .integrate_oriented(integrator, &state, &input, h, heading)
             } else {
-                self.plant.rk4_step(&state, &input, h)
+                self.plant.integrate(integrator, &state, &input, h)
             };
             if i == 0 {
                 outputs = wheel;
@@ -307,6 +337,7 @@ impl<'a> Simulation<'a> {
             End::Time(t) => self.time >= t - 0.5 * dt,
         };
         let sideslip_now = sideslip(self.state.vx, self.state.vy);
+        self.beta = sideslip_now;
         let healthy = self.state.is_finite()
             && sideslip_now.abs() < SPIN_OUT_SIDESLIP
             && self.ax.is_finite()
@@ -316,6 +347,7 @@ impl<'a> Simulation<'a> {
             // Keep the last finite state and accelerations: the run is over, and what a caller
             // reads afterwards stays finite.
             self.state = start;
+            self.beta = sensors.beta;
             if !(self.ax.is_finite() && self.ay.is_finite() && self.beta_dot.is_finite()) {
                 self.ax = 0.0;
                 self.ay = 0.0;
@@ -327,7 +359,7 @@ impl<'a> Simulation<'a> {
     }
 
     fn sample(
-        &self,
+        &mut self,
         sensors: &Sensors,
         command: &Command,
         outputs: &WheelOutputs,
@@ -337,7 +369,11 @@ impl<'a> Simulation<'a> {
         let mu_mean = 0.25 * sensors.mu.iter().sum::<f64>();
         let (yaw_rate_intent, sideslip_intent) =
             self.bicycle.steady_state(sensors.vx, sensors.delta_f);
-        let (yaw_rate_limit, sideslip_limit) = paper_limits(mu_mean, sensors.vx);
+        let yaw_rate_limit = paper_yaw_rate_limit(mu_mean, sensors.vx);
+        if self.sideslip_limit.0.to_bits() != mu_mean.to_bits() {
+            self.sideslip_limit = (mu_mean, paper_sideslip_limit(mu_mean));
+        }
+        let sideslip_limit = self.sideslip_limit.1;
         let mut fx = [0.0; 4];
         let mut fy = [0.0; 4];
         for i in 0..4 {

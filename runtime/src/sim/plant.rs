@@ -1,4 +1,4 @@
-//! The plant: a planar body with four wheel-spin states, quasi-static load transfer, tyres, motors, drag, RK4.
+//! The plant: a planar body with four wheel-spin states, quasi-static load transfer, tyres, motors, drag, Heun or RK4 integration.
 //!
 //! # Equations (ISO 8855 axes: x forward, y left, z up; yaw anticlockwise positive)
 //!
@@ -22,15 +22,22 @@
 //! Slip uses the contact-patch velocity in the wheel frame with the low-speed regularisation
 //! `V = max(|v_x,w|, v_low)`: `κ = (ω R − v_x,w) / V`, `tan α = v_y,w / V`. Above `v_low` this is
 //! the exact practical slip; below it, the slip stiffness is capped, which keeps standstill
-//! regular and the wheel-spin mode (eigenvalue ≈ −K_x R² / (J V)) inside RK4's stability region
-//! at 1 ms.
+//! regular and the wheel-spin mode (eigenvalue ≈ −K_x R² / (J V), the fastest of the plant)
+//! inside Heun's stability region at 1 ms (`h |λ| < 2`) for wheel loads up to 1.5 times the
+//! heaviest static one; v_low = 4 m/s (14 km/h) is what that takes.
 //!
 //! # Integration
 //!
-//! Classic fixed-step RK4 on the ten states (x, y, ψ, v_x, v_y, γ, ω_1..4), with the inputs
-//! (steer, motor torques, μ and loads) held over the step. Nothing depends on wall time, the
-//! iteration order is fixed and only `f64` arithmetic and `libm` functions are used, so the same
-//! inputs give bit-identical trajectories.
+//! Fixed steps on the ten states (x, y, ψ, v_x, v_y, γ, ω_1..4), with the inputs (steer, motor
+//! torques, μ and loads) held over the step. The default is Heun's second-order method (the
+//! explicit trapezoidal rule) at the 1 ms control period: two evaluations of the tyre forces per
+//! step where classic RK4 ([`Integrator::Rk4`]) needs four. The choice is measured, not
+//! assumed: on every DLC scenario and on split-μ braking, Heun at 1 ms stays within 5 µm of
+//! position, 2 µrad/s of yaw rate and 0.2 µrad of sideslip of RK4 at 0.1 ms, and the metrics agree
+//! to 10⁻³ (`tests/sim_integrator.rs`): the body modes (≈ 1–3 Hz) are sampled ~300 times per
+//! period, so the O(h²) error is far below the plant's modelling error. Nothing depends on wall
+//! time, the iteration order is fixed and only `f64` arithmetic and `libm` functions are used,
+//! so the same inputs give bit-identical trajectories.
 
 use super::motor::MotorParams;
 use super::tyre::{MagicFormula, OperatingPoint, Tyre, TyreForce};
@@ -38,6 +45,17 @@ use crate::kernels::reference::BicycleParams;
 
 /// Standard gravity (m/s²).
 pub const GRAVITY: f64 = 9.81;
+
+/// The fixed-step scheme the plant is integrated with (see the module docs, "Integration").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Integrator {
+    /// Heun's second-order method: two evaluations of the plant equations per step. The default.
+    #[default]
+    Heun,
+    /// Classic fourth-order Runge–Kutta: four evaluations per step; the reference Heun's method
+    /// is tested against.
+    Rk4,
+}
 
 /// The vehicle block of the plant. `Default` is the paper's car (Table 3) with the documented
 /// additions it does not give.
@@ -103,7 +121,7 @@ impl Default for PlantParams {
             frontal_area: 2.2,
             rolling_resistance: 0.010,
             front_roll_share: 1.56 / 2.6,
-            low_speed: 2.5,
+            low_speed: 4.0,
             tyre: MagicFormula::default(),
             motor: MotorParams::default(),
         }
@@ -338,15 +356,18 @@ impl Plant {
 
     /// Slip ratio and slip angle per wheel at `state` with steer `delta_f`.
     pub fn slips(&self, state: &PlantState, delta_f: f64) -> ([f64; 4], [f64; 4]) {
+        self.slips_steered(state, (libm::sin(delta_f), libm::cos(delta_f)))
+    }
+
+    /// [`Plant::slips`] with the steer angle's `(sin δ_f, cos δ_f)` already known.
+    pub(crate) fn slips_steered(
+        &self,
+        state: &PlantState,
+        (sin_delta, cos_delta): (f64, f64),
+    ) -> ([f64; 4], [f64; 4]) {
         let mut kappa = [0.0; 4];
         let mut tan_alpha = [0.0; 4];
-        self.slip_kinematics(
-            state,
-            libm::sin(delta_f),
-            libm::cos(delta_f),
-            &mut kappa,
-            &mut tan_alpha,
-        );
+        self.slip_kinematics(state, sin_delta, cos_delta, &mut kappa, &mut tan_alpha);
         let mut alpha = [0.0; 4];
         for (a, t) in alpha.iter_mut().zip(tan_alpha.iter()) {
             *a = libm::atan(*t);
@@ -470,27 +491,82 @@ impl Plant {
         (rate, outputs)
     }
 
-    /// One classic RK4 step of length `h` (s) with `input` held; returns the new state, the
-    /// mean rate over the step `(x(t+h) − x(t)) / h` in RK4's weighting, and the wheel outputs
-    /// at the start of the step.
+    /// One step of length `h` (s) of `integrator` with `input` held; returns the new state,
+    /// the mean rate over the step `(x(t+h) − x(t)) / h` and the wheel outputs at the start of
+    /// the step.
+    pub fn integrate(
+        &self,
+        integrator: Integrator,
+        state: &PlantState,
+        input: &PlantInput,
+        h: f64,
+    ) -> (PlantState, PlantRate, WheelOutputs) {
+        self.step_held(integrator, state, input, h, &self.held(state, input))
+    }
+
+    /// One classic RK4 step: [`Plant::integrate`] with [`Integrator::Rk4`].
     pub fn rk4_step(
         &self,
         state: &PlantState,
         input: &PlantInput,
         h: f64,
     ) -> (PlantState, PlantRate, WheelOutputs) {
-        self.rk4_step_held(state, input, h, &self.held(state, input))
+        self.integrate(Integrator::Rk4, state, input, h)
     }
 
-    /// [`Plant::rk4_step`] when the caller already has `(sin ψ, cos ψ)` of the state's heading.
-    pub(crate) fn rk4_step_oriented(
+    /// [`Plant::integrate`] when the caller already has `(sin ψ, cos ψ)` of the state's heading.
+    pub(crate) fn integrate_oriented(
         &self,
+        integrator: Integrator,
         state: &PlantState,
         input: &PlantInput,
         h: f64,
         heading: (f64, f64),
     ) -> (PlantState, PlantRate, WheelOutputs) {
-        self.rk4_step_held(state, input, h, &self.held_oriented(state, input, heading))
+        let held = self.held_oriented(state, input, heading);
+        self.step_held(integrator, state, input, h, &held)
+    }
+
+    fn step_held(
+        &self,
+        integrator: Integrator,
+        state: &PlantState,
+        input: &PlantInput,
+        h: f64,
+        held: &Held,
+    ) -> (PlantState, PlantRate, WheelOutputs) {
+        match integrator {
+            Integrator::Heun => self.heun_step_held(state, input, h, held),
+            Integrator::Rk4 => self.rk4_step_held(state, input, h, held),
+        }
+    }
+
+    /// Heun's method (explicit trapezoidal rule): `k1 = f(x)`, `k2 = f(x + h k1)`,
+    /// `x' = x + h (k1 + k2) / 2`.
+    fn heun_step_held(
+        &self,
+        state: &PlantState,
+        input: &PlantInput,
+        h: f64,
+        held: &Held,
+    ) -> (PlantState, PlantRate, WheelOutputs) {
+        let (k1, outputs) = self.rates_held(state, input, held);
+        let (k2, _) = self.rates_held(&state.add_scaled(&k1, h), input, held);
+        let mean = |a: f64, b: f64| 0.5 * (a + b);
+        let mut omega = [0.0; 4];
+        for (i, w) in omega.iter_mut().enumerate() {
+            *w = mean(k1.omega[i], k2.omega[i]);
+        }
+        let rate = PlantRate {
+            x: mean(k1.x, k2.x),
+            y: mean(k1.y, k2.y),
+            heading: mean(k1.heading, k2.heading),
+            vx: mean(k1.vx, k2.vx),
+            vy: mean(k1.vy, k2.vy),
+            yaw_rate: mean(k1.yaw_rate, k2.yaw_rate),
+            omega,
+        };
+        (state.add_scaled(&rate, h), rate, outputs)
     }
 
     fn rk4_step_held(
@@ -544,6 +620,19 @@ mod tests {
         // Moment balance: the lateral transfer times the track equals m a_y h.
         let transfer = (loads[1] - loads[0]) + (loads[3] - loads[2]);
         assert!((0.5 * transfer * 1.48 - 1411.0 * 3.0 * 0.54).abs() < 1e-6);
+    }
+
+    #[test]
+    fn wheel_spin_mode_is_inside_heuns_stability_region() {
+        // The fastest mode is the wheel spin at the regularisation speed, eigenvalue
+        // λ ≈ −K_x R² / (J v_low). Heun's method is stable for real h λ ≥ −2; the margin holds up
+        // to half as much load again as the heaviest static wheel (hard braking on μ 1).
+        let p = PlantParams::default();
+        let plant = Plant::new(p);
+        let heaviest = 1.5 * p.static_wheel_loads()[0];
+        let kx = plant.tyre.operating_point(heaviest, 1.0).kx;
+        let h_lambda = 1e-3 * kx * p.wheel_radius.powi(2) / (p.wheel_inertia * p.low_speed);
+        assert!(h_lambda < 2.0, "h λ = −{h_lambda}");
     }
 
     #[test]

@@ -2,7 +2,7 @@
 
 use super::course::{Course, DoubleLaneChange, DLC_APPROACH, DLC_RUN_OUT};
 use super::driver::{DriverParams, Steering};
-use super::plant::{PlantParams, GRAVITY};
+use super::plant::{Integrator, PlantParams, GRAVITY};
 use super::road::Road;
 
 /// Default speed of every scenario (m/s): 60 km/h.
@@ -159,8 +159,10 @@ pub struct Scenario {
     pub max_time: f64,
     /// Control period (s): the controller and the driver run once per period.
     pub control_period: f64,
-    /// RK4 steps per control period.
+    /// Plant integration steps per control period.
     pub plant_substeps: u32,
+    /// The plant's integration scheme.
+    pub integrator: Integrator,
 }
 
 impl Scenario {
@@ -287,6 +289,7 @@ pub fn scenario(name: &str, overrides: &Overrides) -> Result<Scenario, ScenarioE
         max_time: 2.0 * dlc_time + 5.0,
         control_period: DEFAULT_CONTROL_PERIOD,
         plant_substeps: 1,
+        integrator: Integrator::Heun,
     };
     let scenario = match spec.name {
         "dlc-dry" => base,

@@ -162,7 +162,7 @@ const TABLE_DENSITY: f64 = 128.0;
 /// `0 ≤ s ≤ 8` in steps of 1/128 and interpolated by cubic Hermite polynomials. The
 /// interpolation error is of order `h⁴ max|G⁗| / 384`, below 1e-8 of the peak (checked against
 /// the closed form in the tests); beyond s = 8 the closed form is used. The table turns the four
-/// arctangents and two sines per wheel and RK4 stage into two table reads, which is what lets
+/// arctangents and two sines per wheel and integration stage into two table reads, which is what lets
 /// the simulator run far above real time.
 #[derive(Clone, Copy, PartialEq)]
 struct ShapeTable {
