@@ -78,5 +78,27 @@ fn comparison_report_has_reductions_ablation_and_sensitivity() {
             .collect();
         assert_eq!(body.len(), rows, "{kind} rows");
     }
+    // Every ordering that does not hold gets a measured explanation, and only those do.
+    let failing: Vec<_> = summary.checks.iter().filter(|c| !c.holds).collect();
+    let why = md
+        .split("## Why the orderings that do not hold do not\n")
+        .nth(1);
+    if failing.is_empty() {
+        assert!(why.is_none(), "no explanations when everything holds");
+    } else {
+        let bullets: Vec<&str> = why
+            .expect("an explanation section")
+            .lines()
+            .take_while(|l| !l.starts_with("## "))
+            .filter(|l| l.starts_with("- **"))
+            .collect();
+        assert_eq!(bullets.len(), failing.len(), "{bullets:#?}");
+        for (bullet, check) in bullets.iter().zip(&failing) {
+            assert!(
+                bullet.starts_with(&format!("- **{}: ", check.scenario)),
+                "{bullet}"
+            );
+        }
+    }
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -104,6 +104,23 @@ pub struct ReportSummary {
 pub struct Check {
     pub description: String,
     pub holds: bool,
+    /// The scenario it is about.
+    pub scenario: String,
+    /// What it expects.
+    pub expectation: Expectation,
+}
+
+/// The kinds of ordering the issue's acceptance lists.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Expectation {
+    /// Adaptive's μ-limited yaw-rate RMS error is below ordinary's.
+    AdaptiveTracksYawRate,
+    /// Adaptive's μ-limited sideslip RMS error is below ordinary's.
+    AdaptiveTracksSideslip,
+    /// The strategy's max |β| is below speed-only's.
+    BelowSpeedOnlySideslip(&'static str),
+    /// The strategy completes (stable recovery).
+    Completes(&'static str),
 }
 
 /// One simulation to run.
@@ -375,6 +392,25 @@ pub fn write_report(
         write_sensitivity(&mut md, &sensitivity_cases, &plan.sensitivity, &runs);
     }
     write_checks(&mut md, &checks);
+    {
+        let main_job = |scenario: &str, strategy: &str| {
+            let s = SCENARIOS.iter().position(|n| *n == scenario)?;
+            let k = input.strategies.iter().position(|e| e.label == strategy)?;
+            Some(plan.main[s * per_scenario + k])
+        };
+        let facts = |scenario: &str, strategy: &str| {
+            main_job(scenario, strategy).map(|job| RunFacts::of(&runs[job], &jobs[job].scenario))
+        };
+        let ablation = |scenario: &str, variant: &str| {
+            let s = ABLATION_SCENARIOS.iter().position(|n| *n == scenario)?;
+            let k = input.ablations.iter().position(|e| e.label == variant)?;
+            let per = 1 + input.ablations.len();
+            plan.ablation
+                .get(s * per + 1 + k)
+                .map(|job| runs[*job].metrics)
+        };
+        write_explanations(&mut md, &checks, &facts, &ablation);
+    }
 
     let markdown = dir.join("report.md");
     std::fs::write(&markdown, md).map_err(io(&markdown))?;
@@ -580,34 +616,40 @@ pub fn orderings(name: &str, rows: &[(&str, &Metrics)]) -> Vec<Check> {
     let (Some(o), Some(a)) = (by("ordinary"), by("adaptive")) else {
         return checks;
     };
+    let check = |description: String, holds: bool, expectation: Expectation| Check {
+        description,
+        holds,
+        scenario: name.to_string(),
+        expectation,
+    };
     if name == "dlc-mu-split" || name == "dlc-joint" {
-        checks.push(Check {
-            description: format!(
-                "{name}: adaptive has a lower μ-limited yaw-rate RMS error than ordinary"
-            ),
-            holds: a.yaw_rate_rms_error < o.yaw_rate_rms_error,
-        });
-        checks.push(Check {
-            description: format!(
-                "{name}: adaptive has a lower μ-limited sideslip RMS error than ordinary"
-            ),
-            holds: a.sideslip_rms_error < o.sideslip_rms_error,
-        });
+        checks.push(check(
+            format!("{name}: adaptive has a lower μ-limited yaw-rate RMS error than ordinary"),
+            a.yaw_rate_rms_error < o.yaw_rate_rms_error,
+            Expectation::AdaptiveTracksYawRate,
+        ));
+        checks.push(check(
+            format!("{name}: adaptive has a lower μ-limited sideslip RMS error than ordinary"),
+            a.sideslip_rms_error < o.sideslip_rms_error,
+            Expectation::AdaptiveTracksSideslip,
+        ));
     }
     if name == "dlc-joint" || name == "split-mu-braking" {
         if let Some(s) = by("speed_only") {
             for (label, m) in [("ordinary", o), ("adaptive", a)] {
-                checks.push(Check {
-                    description: format!("{name}: {label} has a lower max |β| than speed-only"),
-                    holds: m.max_abs_sideslip < s.max_abs_sideslip,
-                });
+                checks.push(check(
+                    format!("{name}: {label} has a lower max |β| than speed-only"),
+                    m.max_abs_sideslip < s.max_abs_sideslip,
+                    Expectation::BelowSpeedOnlySideslip(label),
+                ));
             }
         }
         for (label, m) in [("ordinary", o), ("adaptive", a)] {
-            checks.push(Check {
-                description: format!("{name}: {label} completes (stable recovery)"),
-                holds: m.completed,
-            });
+            checks.push(check(
+                format!("{name}: {label} completes (stable recovery)"),
+                m.completed,
+                Expectation::Completes(label),
+            ));
         }
     }
     checks
@@ -709,6 +751,198 @@ fn write_sensitivity(
             );
         }
         let _ = writeln!(md);
+    }
+    let _ = writeln!(md);
+}
+
+/// What one run did, for the explanations: the correction K over the graded span, the peak
+/// yaw-rate demand over what the road carries, and the lowest μ under the car.
+struct RunFacts<'a> {
+    metrics: &'a Metrics,
+    k_mean: f64,
+    k_min: f64,
+    k_max: f64,
+    peak_demand: f64,
+    mu_min: f64,
+    rear_slip_max: f64,
+}
+
+impl<'a> RunFacts<'a> {
+    fn of(run: &'a Run, scenario: &Scenario) -> Self {
+        let (x0, x1) = scenario.course.graded_span();
+        let graded = || {
+            run.trace
+                .samples
+                .iter()
+                .filter(move |s| s.x >= x0 && s.x <= x1)
+        };
+        let (mut sum, mut count) = (0.0, 0usize);
+        let (mut k_min, mut k_max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for s in graded() {
+            let k = s.command.correction;
+            sum += k;
+            count += 1;
+            k_min = k_min.min(k);
+            k_max = k_max.max(k);
+        }
+        RunFacts {
+            metrics: &run.metrics,
+            k_mean: if count > 0 { sum / count as f64 } else { 1.0 },
+            k_min,
+            k_max,
+            peak_demand: peak_yaw_demand_ratio(run),
+            mu_min: graded().map(|s| s.mu_mean).fold(f64::INFINITY, f64::min),
+            rear_slip_max: graded()
+                .map(|s| s.sensors.alpha[2].abs().max(s.sensors.alpha[3].abs()))
+                .fold(0.0, f64::max),
+        }
+    }
+}
+
+/// A data-driven explanation of every ordering that does not hold: what the runs and the
+/// ablation measured about its mechanism. `facts(scenario, strategy)` gives a main run,
+/// `ablation(scenario, variant)` an ablation variant's metrics.
+fn write_explanations<'r>(
+    md: &mut String,
+    checks: &[Check],
+    facts: &dyn Fn(&str, &str) -> Option<RunFacts<'r>>,
+    ablation: &dyn Fn(&str, &str) -> Option<Metrics>,
+) {
+    let failing: Vec<&Check> = checks.iter().filter(|c| !c.holds).collect();
+    if failing.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "## Why the orderings that do not hold do not
+"
+    );
+    let _ = writeln!(
+        md,
+        "Measured in this run; the strategies are not tuned per scenario, so these are results, \
+         not defects to tune away.\n"
+    );
+    for c in failing {
+        let name = c.scenario.as_str();
+        let (Some(o), Some(a)) = (facts(name, "ordinary"), facts(name, "adaptive")) else {
+            continue;
+        };
+        let variant = |v: &str| ablation(name, v);
+        match c.expectation {
+            Expectation::AdaptiveTracksYawRate | Expectation::AdaptiveTracksSideslip => {
+                let yaw = c.expectation == Expectation::AdaptiveTracksYawRate;
+                let (what, error): (&str, fn(&Metrics) -> f64) = if yaw {
+                    ("yaw-rate", |m| m.yaw_rate_rms_error)
+                } else {
+                    ("sideslip", |m| m.sideslip_rms_error)
+                };
+                let (eo, ea) = (error(o.metrics), error(a.metrics));
+                let _ = write!(
+                    md,
+                    "- **{name}: adaptive's μ-limited {what} RMS error is {:.1} % above \
+                     ordinary's** ({ea:.5} against {eo:.5}). ",
+                    -reduction(eo, ea)
+                );
+                if o.peak_demand < 1.0 && a.peak_demand < 1.0 {
+                    let _ = write!(
+                        md,
+                        "The μ limits never bind here (peak γ_des / road {:.2} for ordinary, \
+                         {:.2} for adaptive), so both track the same reference and the \
+                         difference is the correction K. ",
+                        o.peak_demand, a.peak_demand
+                    );
+                } else {
+                    let _ = write!(
+                        md,
+                        "Peak γ_des / road: {:.2} for ordinary, {:.2} for adaptive. ",
+                        o.peak_demand, a.peak_demand
+                    );
+                }
+                let _ = write!(
+                    md,
+                    "Adaptive's K averaged {:.3} over the graded course (from {:.3} to {:.3}): \
+                     Table 1 puts K off 1 at zero stability index on every μ row but Z, so \
+                     adaptive tracks γ_des / K rather than γ_des.",
+                    a.k_mean, a.k_min, a.k_max
+                );
+                if let Some(v) = variant("no_correction") {
+                    let _ = write!(
+                        md,
+                        " With K fixed at 1 (`no_correction`) the error is {:.5}.",
+                        error(&v)
+                    );
+                }
+                let _ = writeln!(md);
+            }
+            Expectation::Completes(label) | Expectation::BelowSpeedOnlySideslip(label) => {
+                let Some(f) = facts(name, label) else {
+                    continue;
+                };
+                let m = f.metrics;
+                if let Expectation::Completes(_) = c.expectation {
+                    let _ = write!(
+                        md,
+                        "- **{name}: {label} does not complete.** Its largest |β| is {:.1}° \
+                         ({:.2} s outside the β–β̇ region). ",
+                        m.max_abs_sideslip.to_degrees(),
+                        m.time_outside_stability_region
+                    );
+                } else {
+                    let s = facts(name, "speed_only");
+                    let _ = write!(
+                        md,
+                        "- **{name}: {label}'s max |β| ({:.2}°) is not below speed-only's \
+                         ({:.2}°).** Speed-only applies no yaw moment, and on this plant the car \
+                         understeers at the limit without it; a yaw-moment control beats that \
+                         only by asking for less yaw rate than the driver's steer implies. ",
+                        m.max_abs_sideslip.to_degrees(),
+                        s.map_or(f64::NAN, |s| s.metrics.max_abs_sideslip.to_degrees())
+                    );
+                }
+                let _ = write!(
+                    md,
+                    "{label} asked for up to {:.2} times the yaw rate the road carries at its \
+                     lowest μ of {:.2} (adaptive: {:.2} times)",
+                    f.peak_demand, f.mu_min, a.peak_demand
+                );
+                if label == "ordinary" {
+                    let _ = write!(
+                        md,
+                        ": its reference is limited for the design road, not this one, and the \
+                         yaw moment that tracks it slides the rear axle (rear slip angles up to \
+                         {:.1}°, adaptive {:.1}°)",
+                        f.rear_slip_max.to_degrees(),
+                        a.rear_slip_max.to_degrees()
+                    );
+                }
+                let _ = write!(md, ".");
+                let alone: Vec<String> = ["no_mu_limits", "no_correction"]
+                    .iter()
+                    .filter_map(|v| {
+                        variant(v).map(|m| {
+                            format!(
+                                "`{v}` max |β| {:.2}°, {}",
+                                m.max_abs_sideslip.to_degrees(),
+                                if m.completed {
+                                    "completes"
+                                } else {
+                                    "does not complete"
+                                }
+                            )
+                        })
+                    })
+                    .collect();
+                if label == "ordinary" && !alone.is_empty() {
+                    let _ = write!(
+                        md,
+                        " Adaptive with one of its two μ adaptations of the yaw-rate loop \
+                         removed: {}; ordinary has neither.",
+                        alone.join("; ")
+                    );
+                }
+                let _ = writeln!(md);
+            }
+        }
     }
     let _ = writeln!(md);
 }
