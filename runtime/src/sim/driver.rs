@@ -89,13 +89,31 @@ impl Driver {
         time: f64,
         dt: f64,
     ) -> f64 {
+        let heading = (libm::sin(state.heading), libm::cos(state.heading));
+        self.update_oriented(steering, course, state, heading, time, dt)
+    }
+
+    /// [`Driver::update`] when the caller already has `(sin ψ, cos ψ)` of the state's heading.
+    pub(crate) fn update_oriented(
+        &mut self,
+        steering: &Steering,
+        course: &Course,
+        state: &PlantState,
+        (sin_psi, cos_psi): (f64, f64),
+        time: f64,
+        dt: f64,
+    ) -> f64 {
         match steering {
             Steering::Preview(p) => {
                 let speed = libm::sqrt(state.vx * state.vx + state.vy * state.vy);
                 let distance = (speed * p.preview_time).max(p.min_preview_distance);
-                let course_angle = state.heading + libm::atan2(state.vy, state.vx.abs().max(0.1));
-                let px = state.x + distance * libm::cos(course_angle);
-                let py = state.y + distance * libm::sin(course_angle);
+                // The course angle ψ + β with β = atan(v_y / max(|v_x|, 0.1)): its direction
+                // is the body-frame vector (max(|v_x|, 0.1), v_y) turned by ψ, so no
+                // trigonometry is needed beyond the heading's.
+                let ahead = state.vx.abs().max(0.1);
+                let scale = distance / libm::sqrt(ahead * ahead + state.vy * state.vy);
+                let px = state.x + scale * (ahead * cos_psi - state.vy * sin_psi);
+                let py = state.y + scale * (ahead * sin_psi + state.vy * cos_psi);
                 let error = -course.centre_offset(px, py).unwrap_or(0.0);
                 self.preview_error = error;
                 let curvature = 2.0 * error / (distance * distance);

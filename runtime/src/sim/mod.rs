@@ -279,10 +279,11 @@ impl<'a> Simulation<'a> {
         let params = &self.scenario.plant;
         self.motors
             .update(&params.motor, &command.torque, &self.state.omega, dt);
-        let delta_f = self.driver.update(
+        let delta_f = self.driver.update_oriented(
             &self.scenario.steering,
             &self.scenario.course,
             &self.state,
+            heading,
             self.time,
             dt,
         );
