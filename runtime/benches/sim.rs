@@ -1,4 +1,4 @@
-//! Simulator throughput: a 10 s ISO 3888-1 double lane change with a baseline controller (target ≤ 5 ms, 2000× real time).
+//! Simulator throughput: a 10 s ISO 3888-1 double lane change with a baseline controller (target ≤ 5 ms, 2000× real time), and the plant alone under each integrator.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use yawc_runtime::sim::{self, End, Overrides, Simulation};
@@ -45,40 +45,27 @@ fn dlc_10s(c: &mut Criterion) {
             black_box(sim::run(&scenario, &mut controller).metrics)
         })
     });
-    group.bench_function("plant_heun_10000_steps", |b| {
-        let plant = yawc_runtime::sim::Plant::new(scenario.plant);
-        let input = yawc_runtime::sim::PlantInput {
-            delta_f: 0.02,
-            torque: [20.0; 4],
-            mu: [0.75; 4],
-            fz: scenario.plant.static_wheel_loads(),
-        };
-        b.iter(|| {
-            let mut state = yawc_runtime::sim::PlantState::rolling(16.0, 0.3);
-            for _ in 0..10_000 {
-                state = plant
-                    .integrate(sim::Integrator::Heun, &state, &input, 1e-3)
-                    .0;
-            }
-            black_box(state)
-        })
-    });
-    group.bench_function("plant_rk4_10000_steps", |b| {
-        let plant = yawc_runtime::sim::Plant::new(scenario.plant);
-        let input = yawc_runtime::sim::PlantInput {
-            delta_f: 0.02,
-            torque: [20.0; 4],
-            mu: [0.75; 4],
-            fz: scenario.plant.static_wheel_loads(),
-        };
-        b.iter(|| {
-            let mut state = yawc_runtime::sim::PlantState::rolling(16.0, 0.3);
-            for _ in 0..10_000 {
-                state = plant.rk4_step(&state, &input, 1e-3).0;
-            }
-            black_box(state)
-        })
-    });
+    for (name, integrator) in [
+        ("plant_heun_10000_steps", sim::Integrator::Heun),
+        ("plant_rk4_10000_steps", sim::Integrator::Rk4),
+    ] {
+        group.bench_function(name, |b| {
+            let plant = sim::Plant::new(scenario.plant);
+            let input = sim::PlantInput {
+                delta_f: 0.02,
+                torque: [20.0; 4],
+                mu: [0.75; 4],
+                fz: scenario.plant.static_wheel_loads(),
+            };
+            b.iter(|| {
+                let mut state = sim::PlantState::rolling(16.0, 0.3);
+                for _ in 0..10_000 {
+                    state = plant.integrate(integrator, &state, &input, 1e-3).0;
+                }
+                black_box(state)
+            })
+        });
+    }
     group.finish();
 }
 

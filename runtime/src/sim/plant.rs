@@ -255,6 +255,26 @@ pub struct PlantRate {
     pub omega: [f64; 4],
 }
 
+impl PlantRate {
+    /// The rate whose every component is `weigh` of the same component of `stages`: how an
+    /// integrator forms its step from its stage rates.
+    fn combine<const N: usize>(stages: [&PlantRate; N], weigh: impl Fn([f64; N]) -> f64) -> Self {
+        let mut omega = [0.0; 4];
+        for (i, w) in omega.iter_mut().enumerate() {
+            *w = weigh(stages.map(|k| k.omega[i]));
+        }
+        PlantRate {
+            x: weigh(stages.map(|k| k.x)),
+            y: weigh(stages.map(|k| k.y)),
+            heading: weigh(stages.map(|k| k.heading)),
+            vx: weigh(stages.map(|k| k.vx)),
+            vy: weigh(stages.map(|k| k.vy)),
+            yaw_rate: weigh(stages.map(|k| k.yaw_rate)),
+            omega,
+        }
+    }
+}
+
 /// Inputs held constant over one integration step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PlantInput {
@@ -552,20 +572,7 @@ impl Plant {
     ) -> (PlantState, PlantRate, WheelOutputs) {
         let (k1, outputs) = self.rates_held(state, input, held);
         let (k2, _) = self.rates_held(&state.add_scaled(&k1, h), input, held);
-        let mean = |a: f64, b: f64| 0.5 * (a + b);
-        let mut omega = [0.0; 4];
-        for (i, w) in omega.iter_mut().enumerate() {
-            *w = mean(k1.omega[i], k2.omega[i]);
-        }
-        let rate = PlantRate {
-            x: mean(k1.x, k2.x),
-            y: mean(k1.y, k2.y),
-            heading: mean(k1.heading, k2.heading),
-            vx: mean(k1.vx, k2.vx),
-            vy: mean(k1.vy, k2.vy),
-            yaw_rate: mean(k1.yaw_rate, k2.yaw_rate),
-            omega,
-        };
+        let rate = PlantRate::combine([&k1, &k2], |[a, b]| 0.5 * (a + b));
         (state.add_scaled(&rate, h), rate, outputs)
     }
 
@@ -580,20 +587,9 @@ impl Plant {
         let (k2, _) = self.rates_held(&state.add_scaled(&k1, 0.5 * h), input, held);
         let (k3, _) = self.rates_held(&state.add_scaled(&k2, 0.5 * h), input, held);
         let (k4, _) = self.rates_held(&state.add_scaled(&k3, h), input, held);
-        let combine = |a: f64, b: f64, c: f64, d: f64| (a + 2.0 * b + 2.0 * c + d) / 6.0;
-        let mut omega = [0.0; 4];
-        for (i, w) in omega.iter_mut().enumerate() {
-            *w = combine(k1.omega[i], k2.omega[i], k3.omega[i], k4.omega[i]);
-        }
-        let mean = PlantRate {
-            x: combine(k1.x, k2.x, k3.x, k4.x),
-            y: combine(k1.y, k2.y, k3.y, k4.y),
-            heading: combine(k1.heading, k2.heading, k3.heading, k4.heading),
-            vx: combine(k1.vx, k2.vx, k3.vx, k4.vx),
-            vy: combine(k1.vy, k2.vy, k3.vy, k4.vy),
-            yaw_rate: combine(k1.yaw_rate, k2.yaw_rate, k3.yaw_rate, k4.yaw_rate),
-            omega,
-        };
+        let mean = PlantRate::combine([&k1, &k2, &k3, &k4], |[a, b, c, d]| {
+            (a + 2.0 * b + 2.0 * c + d) / 6.0
+        });
         (state.add_scaled(&mean, h), mean, outputs)
     }
 }
