@@ -121,6 +121,8 @@ pub struct Simulation<'a> {
     /// present state, and `(μ, β_lim)` of the grading's eq 5 limit.
     steer_trig: (f64, f64, f64),
     beta: f64,
+    /// `(ψ, sin ψ, cos ψ)` of the present state, from the last integration step.
+    heading_trig: (f64, f64, f64),
     sideslip_limit: (f64, f64),
 }
 
@@ -146,6 +148,7 @@ impl<'a> Simulation<'a> {
             finished: scenario.max_steps() == 0,
             reached_end: false,
             steer_trig: (0.0, 0.0, 1.0),
+            heading_trig: (0.0, 0.0, 1.0),
             beta: sideslip(scenario.speed, 0.0),
             sideslip_limit: (f64::NAN, f64::NAN),
         }
@@ -196,7 +199,12 @@ impl<'a> Simulation<'a> {
     }
 
     fn heading_sin_cos(&self) -> (f64, f64) {
-        (libm::sin(self.state.heading), libm::cos(self.state.heading))
+        let (heading, sin, cos) = self.heading_trig;
+        if heading.to_bits() == self.state.heading.to_bits() {
+            (sin, cos)
+        } else {
+            (libm::sin(self.state.heading), libm::cos(self.state.heading))
+        }
     }
 
     fn wheel_mu_at(&self, &(sin_psi, cos_psi): &(f64, f64)) -> [f64; 4] {
@@ -297,21 +305,18 @@ impl<'a> Simulation<'a> {
         let substeps = self.scenario.plant_substeps.max(1);
         let h = dt / f64::from(substeps);
         let start = self.state;
-        let mut outputs = WheelOutputs::default();
-        let mut state = start;
-        for i in 0..substeps {
-            let integrator = self.scenario.integrator;
-            let (next, _, wheel) = if i == 0 {
-                self.plant
-                    .integrate_oriented(integrator, &state, &input, h, heading)
-            } else {
-                self.plant.integrate(integrator, &state, &input, h)
-            };
-            if i == 0 {
-                outputs = wheel;
-            }
-            state = next;
+        let integrator = self.scenario.integrator;
+        let (mut state, _, outputs, next_heading) = self
+            .plant
+            .integrate_oriented(integrator, &start, &input, h, heading);
+        for _ in 1..substeps {
+            state = self.plant.integrate(integrator, &state, &input, h).0;
         }
+        self.heading_trig = if substeps == 1 {
+            (state.heading, next_heading.0, next_heading.1)
+        } else {
+            (f64::NAN, 0.0, 1.0)
+        };
         let sample = self.sample(&sensors, &command, &outputs, &heading);
         let graded = {
             let (x0, x1) = self.scenario.course.graded_span();

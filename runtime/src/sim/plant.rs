@@ -534,7 +534,9 @@ impl Plant {
         self.integrate(Integrator::Rk4, state, input, h)
     }
 
-    /// [`Plant::integrate`] when the caller already has `(sin ψ, cos ψ)` of the state's heading.
+    /// [`Plant::integrate`] when the caller already has `(sin ψ, cos ψ)` of the state's heading;
+    /// also returns those of the new state's heading, from the same angle-addition series the
+    /// stages use (exact to 1e-17), so that a caller stepping on needs no sine or cosine.
     pub(crate) fn integrate_oriented(
         &self,
         integrator: Integrator,
@@ -542,9 +544,11 @@ impl Plant {
         input: &PlantInput,
         h: f64,
         heading: (f64, f64),
-    ) -> (PlantState, PlantRate, WheelOutputs) {
+    ) -> (PlantState, PlantRate, WheelOutputs, (f64, f64)) {
         let held = self.held_oriented(state, input, heading);
-        self.step_held(integrator, state, input, h, &held)
+        let (next, rate, outputs) = self.step_held(integrator, state, input, h, &held);
+        let next_heading = held.heading_sin_cos(next.heading);
+        (next, rate, outputs, next_heading)
     }
 
     fn step_held(
