@@ -17,13 +17,19 @@
 //! 3. only the (at most four) rules of those terms get a strength, by the kernel's `AndOp`;
 //! 4. the fired rules' strengths are aggregated per output term (max, as the kernel does);
 //! 5. the centroid uses output-term memberships precomputed at generation time *by the kernel's
-//!    own `degree` at the kernel's own sample points* `x_i = lo + (i + ½)·dx`, keeps per sample
-//!    only the terms that are non-zero there (two for a uniform partition), and sums only over
-//!    the samples where an activated term is non-zero.
+//!    own `degree` at the kernel's own sample points* `x_i = lo + (i + ½)·dx`, grouped in
+//!    blocks of `CENTROID_LANES` consecutive samples aligned with the kernel's lanes (sample `i`
+//!    is lane `i % CENTROID_LANES` in both), keeps per block only the terms that are non-zero
+//!    somewhere in it (three for a uniform partition), sums only over the blocks where an
+//!    activated term is non-zero, and combines the lanes with the kernel's `combine_lanes`.
+//!    Within a block the lanes are independent, so the loop has no serial chain of additions
+//!    beyond the one per lane that the kernel has too.
 //!
 //! Each skipped quantity is exactly zero in the general evaluation, and adding or taking the
-//! maximum with an exact zero does not change a non-negative `f64` (a partial sum that starts at
-//! +0 can never become −0). Because min and product are monotone, the per-rule maximum equals
+//! maximum with an exact zero does not change a `f64` partial sum (one that starts at +0 can
+//! never become −0, since a rounded sum of non-zero values that cancels is +0). A term that
+//! did not fire (strength 0) shapes to exactly 0 under min and product implication, so the
+//! block loop needs no branch per term. Because min and product are monotone, the per-rule maximum equals
 //! the kernel's per-term activation maximum bit for bit. The differential tests in
 //! `tests/codegen_differential.rs` compare every system on dense grids and random inputs.
 //!
@@ -32,7 +38,7 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use yawc_dsl::ir::{AndOp, Defuzzifier, FuzzySystem, Implication, Membership};
-use yawc_runtime::kernels::fuzzy::MembershipFn;
+use yawc_runtime::kernels::fuzzy::{MembershipFn, CENTROID_LANES};
 
 use crate::constants::{float, float_array};
 use crate::namer::{Case, Namer};
@@ -425,7 +431,6 @@ fn centroid_items(
 ) -> (TokenStream, Vec<Ident>) {
     let output = &system.output;
     let xs = sample_points(output.universe, resolution);
-    let n = xs.len();
     let kernels: Vec<MembershipFn> = output
         .terms
         .iter()
@@ -452,50 +457,55 @@ fn centroid_items(
         });
         idents.push(ident);
     }
-    // Per sample: the non-zero terms (in term order). Consecutive samples with the same
-    // non-zero terms form a segment; a segment is padded to `width` terms with zero degrees
-    // (a zero degree shapes to zero and leaves the maximum alone).
-    let per_sample: Vec<Vec<(usize, f64)>> = xs
+    // The samples in blocks of `CENTROID_LANES` consecutive samples, block `b` holding samples
+    // `b·L .. b·L + L` (so that lane `j` of every block is the kernel's lane `j`; the last
+    // block is padded with `x = 0` and zero memberships, which add exactly zero). Each block
+    // keeps the output terms that are non-zero at any of its samples, in term order, padded to
+    // `width` terms by repeating the first with zero memberships (a zero membership shapes to
+    // zero and leaves the maximum alone).
+    let per_sample: Vec<Vec<f64>> = xs
         .iter()
-        .map(|&x| {
-            kernels
+        .map(|&x| kernels.iter().map(|k| k.degree(x)).collect())
+        .collect();
+    let blocks: Vec<(Vec<f64>, Vec<usize>, Vec<Vec<f64>>)> = xs
+        .chunks(CENTROID_LANES)
+        .zip(per_sample.chunks(CENTROID_LANES))
+        .map(|(block_xs, block_degrees)| {
+            let terms: Vec<usize> = (0..kernels.len())
+                .filter(|&t| block_degrees.iter().any(|d| d[t] != 0.0))
+                .collect();
+            let mut lanes_x = block_xs.to_vec();
+            lanes_x.resize(CENTROID_LANES, 0.0);
+            let degrees = terms
                 .iter()
-                .enumerate()
-                .map(|(t, k)| (t, k.degree(x)))
-                .filter(|&(_, d)| d != 0.0)
-                .collect()
+                .map(|&t| {
+                    let mut row: Vec<f64> = block_degrees.iter().map(|d| d[t]).collect();
+                    row.resize(CENTROID_LANES, 0.0);
+                    row
+                })
+                .collect();
+            (lanes_x, terms, degrees)
         })
         .collect();
-    let width = per_sample.iter().map(Vec::len).max().unwrap_or(0).max(1);
-    let mut segments: Vec<(usize, usize, Vec<usize>)> = Vec::new();
-    for (i, terms) in per_sample.iter().enumerate() {
-        let mut indices: Vec<usize> = terms.iter().map(|&(t, _)| t).collect();
-        let pad = indices.first().copied().unwrap_or(0);
-        indices.resize(width, pad);
-        match segments.last_mut() {
-            Some((_, end, last)) if *last == indices => *end = i + 1,
-            _ => segments.push((i, i + 1, indices)),
-        }
-    }
-    let rows = per_sample.iter().zip(&xs).map(|(terms, &x)| {
-        let mut degrees: Vec<TokenStream> = terms.iter().map(|&(_, d)| float(d)).collect();
-        degrees.resize_with(width, || float(0.0));
-        let x = float(x);
-        quote!((#x, [#(#degrees),*]))
+    let width = blocks.iter().map(|b| b.1.len()).max().unwrap_or(0).max(1);
+    let rows = blocks.iter().map(|(lanes_x, terms, degrees)| {
+        let pad = terms.first().copied().unwrap_or(0);
+        let mut terms = terms.clone();
+        terms.resize(width, pad);
+        let mut degrees = degrees.clone();
+        degrees.resize(width, vec![0.0; CENTROID_LANES]);
+        let lanes_x = float_array(lanes_x);
+        let terms = terms.iter().map(|&t| Literal::usize_unsuffixed(t));
+        let degrees = degrees.iter().map(|row| float_array(row));
+        quote!((#lanes_x, [#(#terms),*], [#(#degrees),*]))
     });
-    let segment_rows = segments.iter().map(|(first, end, terms)| {
-        let (first, end) = (
-            Literal::usize_unsuffixed(*first),
-            Literal::usize_unsuffixed(*end),
-        );
-        let terms = terms.iter().map(|&t| &idents[t]);
-        quote!(([#first, #end], [#(#terms),*]))
-    });
-    let (n_lit, width_lit, segments_lit) = (
-        Literal::usize_unsuffixed(n),
+    let (blocks_lit, width_lit, lanes_lit) = (
+        Literal::usize_unsuffixed(blocks.len()),
         Literal::usize_unsuffixed(width),
-        Literal::usize_unsuffixed(segments.len()),
+        Literal::usize_unsuffixed(CENTROID_LANES),
     );
+    let block_type =
+        quote!(([f64; #lanes_lit], [usize; #width_lit], [[f64; #lanes_lit]; #width_lit]));
     let terms: Vec<Membership> = output.terms.iter().map(|t| t.membership).collect();
     let key = samples_key(output.universe, resolution, &terms);
     let shared = match needs.samples.iter().find(|s| s.key == key) {
@@ -505,11 +515,20 @@ fn centroid_items(
                 &format!("{}_{}_samples", system.name, output.name),
                 Case::Screaming,
             );
+            let names = output
+                .terms
+                .iter()
+                .enumerate()
+                .map(|(t, term)| format!("{t} {}", term.name))
+                .collect::<Vec<_>>()
+                .join(", ");
             let doc = format!(
                 " Centroid sample points `x_i = lo + (i + ½)·dx` of the output universe [{}, {}] \
-                 ({resolution} samples, midpoint rule), each with the memberships of the output \
-                 terms that are non-zero there (see each system's `SEGMENTS`). Shared by every \
-                 system with this output partition.",
+                 ({resolution} samples, midpoint rule) in blocks of {CENTROID_LANES} consecutive \
+                 samples (one per lane of the kernel's sums, the last block padded with zero \
+                 memberships): the points, the output terms non-zero at any of them ({names}), \
+                 and those terms' memberships at each point. Shared by every system with this \
+                 output partition.",
                 output.universe[0], output.universe[1]
             );
             needs.samples.push(SharedSamples {
@@ -517,17 +536,15 @@ fn centroid_items(
                 ident: ident.clone(),
                 tokens: quote! {
                     #[doc = #doc]
-                    const #ident: [(f64, [f64; #width_lit]); #n_lit] = [#(#rows),*];
+                    const #ident: [#block_type; #blocks_lit] = [#(#rows),*];
                 },
             });
             ident
         }
     };
     items.extend(quote! {
-        /// The centroid's samples (shared with every system of the same output partition).
-        const SAMPLES: &[(f64, [f64; #width_lit]); #n_lit] = &super::#shared;
-        /// Runs `[first, end)` of consecutive samples with the same non-zero output terms.
-        const SEGMENTS: [([usize; 2], [usize; #width_lit]); #segments_lit] = [#(#segment_rows),*];
+        /// The centroid's sample blocks (shared with every system of the same output partition).
+        const SAMPLES: &[#block_type; #blocks_lit] = &super::#shared;
     });
     (items, idents)
 }
@@ -716,7 +733,7 @@ fn specialised(
             body.extend(quote! {
                 let mut activation = [0.0; #n_terms];
                 #activations
-                let crisp = super::centroid(SAMPLES, &SEGMENTS, &activation, IMPLICATION, OUTPUT.universe);
+                let crisp = super::centroid(SAMPLES, &activation, IMPLICATION, OUTPUT.universe);
                 affine(crisp, #universe_range)
             });
         }
@@ -844,6 +861,8 @@ fn general(system: &FuzzySystem, args: &[Ident], names: &mut Namer) -> Result<To
 /// The crate-root items shared by every specialised centroid system.
 pub fn centroid_support() -> TokenStream {
     quote! {
+        use yawc_runtime::kernels::fuzzy::{combine_lanes, Implication, CENTROID_LANES};
+
         /// Aggregation into a term's activation: the largest strength of its fired rules.
         fn activate<const T: usize>(activation: &mut [f64; T], term: usize, strength: f64) {
             if let Some(slot) = activation.get_mut(term) {
@@ -852,40 +871,39 @@ pub fn centroid_support() -> TokenStream {
         }
 
         /// Midpoint-rule centroid (fuzzylite's) of the aggregated output set, over the sample
-        /// segments where an activated term is non-zero; the centre of the universe when
-        /// nothing fired. Equal bit for bit to the runtime kernel's centroid over every term and
-        /// every sample (see the `fuzzy` emitter's docs). Inlined into each system so that its
-        /// implication is a constant.
+        /// blocks where an activated term is non-zero, summed lane by lane in the kernel's
+        /// order (`CENTROID_LANES`); the centre of the universe when nothing fired. Equal bit
+        /// for bit to the runtime kernel's centroid over every term and every sample (see the
+        /// `fuzzy` emitter's docs). Inlined into each system so that its implication is a
+        /// constant.
         #[inline(always)]
-        fn centroid<const N: usize, const K: usize, const S: usize, const T: usize>(
-            samples: &[(f64, [f64; K]); N],
-            segments: &[([usize; 2], [usize; K]); S],
+        fn centroid<const B: usize, const K: usize, const T: usize>(
+            blocks: &[([f64; CENTROID_LANES], [usize; K], [[f64; CENTROID_LANES]; K]); B],
             activation: &[f64; T],
-            implication: yawc_runtime::kernels::fuzzy::Implication,
+            implication: Implication,
             universe: [f64; 2],
         ) -> f64 {
-            let mut moment = 0.0;
-            let mut area = 0.0;
-            for (range, terms) in segments {
+            let mut moment = [0.0; CENTROID_LANES];
+            let mut area = [0.0; CENTROID_LANES];
+            for (xs, terms, degrees) in blocks {
                 let strengths = terms.map(|t| activation.get(t).copied().unwrap_or(0.0));
                 if !strengths.iter().any(|s| *s > 0.0) {
                     continue;
                 }
-                let Some(run) = samples.get(range[0]..range[1]) else {
-                    continue;
-                };
-                for (x, degrees) in run {
-                    let mut membership = 0.0;
-                    for (strength, degree) in strengths.iter().zip(degrees) {
-                        if *strength > 0.0 {
-                            let shaped = implication.apply(*strength, *degree);
-                            membership = if membership > shaped { membership } else { shaped };
-                        }
+                // A term that did not fire has strength 0 and shapes to 0 everywhere.
+                let mut membership = [0.0; CENTROID_LANES];
+                for (strength, row) in strengths.iter().zip(degrees) {
+                    for (m, degree) in membership.iter_mut().zip(row) {
+                        let shaped = implication.apply(*strength, *degree);
+                        *m = if *m > shaped { *m } else { shaped };
                     }
-                    moment += x * membership;
-                    area += membership;
+                }
+                for (((moment, area), x), m) in moment.iter_mut().zip(&mut area).zip(xs).zip(membership) {
+                    *moment += x * m;
+                    *area += m;
                 }
             }
+            let (moment, area) = (combine_lanes(&moment), combine_lanes(&area));
             if area > 0.0 {
                 moment / area
             } else {

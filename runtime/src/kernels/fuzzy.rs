@@ -11,7 +11,8 @@
 //!    membership at `x` is `max_t imp(a_t, μ_t(x))` with `a_t` the largest strength of the rules
 //!    whose consequent is term `t` — exactly (not approximately) the per-rule maximum;
 //! 4. the defuzzifier is [`Defuzzifier::Centroid`] (midpoint rule over `resolution` samples,
-//!    `x_i = lo + (i + ½)·dx`, `dx = (hi − lo) / resolution`, as fuzzylite does) or
+//!    `x_i = lo + (i + ½)·dx`, `dx = (hi − lo) / resolution`, as fuzzylite does; the two sums
+//!    are taken in the fixed order of [`CENTROID_LANES`]) or
 //!    [`Defuzzifier::WeightedAverage`] (`Σ wᵣ cᵣ / Σ wᵣ` over every rule, `cᵣ` the
 //!    [`MembershipFn::centre`] of its consequent term);
 //! 5. when no rule fires (zero total weight or area) the crisp value is the centre of the output
@@ -270,7 +271,26 @@ pub fn evaluate(system: &FuzzySystem<'_>, inputs: &[f64], activation: &mut [f64]
     affine(crisp, universe, system.output.range)
 }
 
-/// Midpoint-rule centroid of the aggregated output set over `universe`.
+/// Number of partial sums the centroid keeps for each of its two sums (moment and area).
+///
+/// This fixes the summation order, which is part of the semantics every implementation shares
+/// (the interpreter through [`evaluate`], generated controllers through their own specialised
+/// loops) so that they agree bit for bit: sample `i` (counted from 0 over the whole universe)
+/// is added to partial sum `i % CENTROID_LANES`, the partial sums are added in sample order
+/// within each lane, and the lanes are combined by [`combine_lanes`]. Independent partial sums
+/// let a processor overlap the additions instead of waiting for each one in turn; a sample
+/// whose aggregated membership is exactly zero adds exactly zero to its lane, so an
+/// implementation may skip it.
+pub const CENTROID_LANES: usize = 4;
+
+/// The centroid's lanes combined in a fixed tree: `(l₀ + l₁) + (l₂ + l₃)`.
+#[inline]
+pub fn combine_lanes(lanes: &[f64; CENTROID_LANES]) -> f64 {
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3])
+}
+
+/// Midpoint-rule centroid of the aggregated output set over `universe`, summed in the order of
+/// [`CENTROID_LANES`].
 fn centroid(
     system: &FuzzySystem<'_>,
     activation: &[f64],
@@ -279,22 +299,30 @@ fn centroid(
 ) -> f64 {
     let samples = if resolution == 0 { 1 } else { resolution };
     let dx = (universe[1] - universe[0]) / f64::from(samples);
-    let mut moment = 0.0;
-    let mut area = 0.0;
-    for i in 0..samples {
-        let x = universe[0] + (f64::from(i) + 0.5) * dx;
-        let mut membership = 0.0;
-        for (term, &strength) in system.output_terms.iter().zip(activation.iter()) {
-            if strength > 0.0 {
-                membership = max(
-                    membership,
-                    system.implication.apply(strength, term.degree(x)),
-                );
+    let mut moment = [0.0; CENTROID_LANES];
+    let mut area = [0.0; CENTROID_LANES];
+    let mut i = 0;
+    while i < samples {
+        for (moment, area) in moment.iter_mut().zip(area.iter_mut()) {
+            if i >= samples {
+                break;
             }
+            let x = universe[0] + (f64::from(i) + 0.5) * dx;
+            let mut membership = 0.0;
+            for (term, &strength) in system.output_terms.iter().zip(activation.iter()) {
+                if strength > 0.0 {
+                    membership = max(
+                        membership,
+                        system.implication.apply(strength, term.degree(x)),
+                    );
+                }
+            }
+            *moment += x * membership;
+            *area += membership;
+            i += 1;
         }
-        moment += x * membership;
-        area += membership;
     }
+    let (moment, area) = (combine_lanes(&moment), combine_lanes(&area));
     if area > 0.0 {
         moment / area
     } else {
