@@ -576,14 +576,31 @@ fn least_squares(a: &[[f64; WHEELS]; 6], free: &[bool; WHEELS], d: &[f64; 6]) ->
             n += 1;
         }
     }
-    let mut m = [[0.0; WHEELS]; 6];
+    // One fixed-size QR per number of free torques, so that every loop has constant bounds.
+    match n {
+        1 => least_squares_of::<1>(a, &columns, d),
+        2 => least_squares_of::<2>(a, &columns, d),
+        3 => least_squares_of::<3>(a, &columns, d),
+        4 => least_squares_of::<4>(a, &columns, d),
+        _ => [0.0; WHEELS],
+    }
+}
+
+/// [`least_squares`] for `N` free torques, the first `N` of `columns`.
+#[inline]
+fn least_squares_of<const N: usize>(
+    a: &[[f64; WHEELS]; 6],
+    columns: &[usize; WHEELS],
+    d: &[f64; 6],
+) -> [f64; WHEELS] {
+    let mut m = [[0.0; N]; 6];
     for r in 0..6 {
-        for k in 0..n {
+        for k in 0..N {
             m[r][k] = a[r][columns[k]];
         }
     }
     let mut rhs = *d;
-    for k in 0..n {
+    for k in 0..N {
         let mut norm = 0.0;
         for row in m.iter().skip(k) {
             norm += row[k] * row[k];
@@ -605,7 +622,7 @@ fn least_squares(a: &[[f64; WHEELS]; 6], free: &[bool; WHEELS], d: &[f64; 6]) ->
         if v_norm == 0.0 {
             continue;
         }
-        for j in k..n {
+        for j in k..N {
             let mut s = 0.0;
             for r in k..6 {
                 s += v[r] * m[r][j];
@@ -625,15 +642,15 @@ fn least_squares(a: &[[f64; WHEELS]; 6], free: &[bool; WHEELS], d: &[f64; 6]) ->
         }
     }
     let mut solution = [0.0; WHEELS];
-    for k in (0..n).rev() {
+    for k in (0..N).rev() {
         let mut s = rhs[k];
-        for j in k + 1..n {
+        for j in k + 1..N {
             s -= m[k][j] * solution[j];
         }
         solution[k] = if m[k][k] != 0.0 { s / m[k][k] } else { 0.0 };
     }
     let mut step = [0.0; WHEELS];
-    for k in 0..n {
+    for k in 0..N {
         step[columns[k]] = solution[k];
     }
     step
