@@ -81,6 +81,17 @@ fn membership_const(m: &Membership) -> TokenStream {
     }
 }
 
+/// A membership function in words, for doc comments.
+fn describe(m: &Membership) -> String {
+    match *m {
+        Membership::Triangle { a, b, c } => format!("triangle {a}, {b}, {c}"),
+        Membership::Trapezoid { a, b, c, d } => format!("trapezoid {a}, {b}, {c}, {d}"),
+        Membership::Gaussian { mean, sigma } => format!("gaussian mean {mean}, sigma {sigma}"),
+        Membership::ShoulderLeft { a, b } => format!("left shoulder {a}, {b}"),
+        Membership::ShoulderRight { a, b } => format!("right shoulder {a}, {b}"),
+    }
+}
+
 /// The cell boundaries of a chain partition, or `None` when the terms are not a chain.
 ///
 /// Terms `0..n` (n ≥ 2) form a chain when each has a peak `p_j` (triangle `b`, left shoulder
@@ -193,6 +204,21 @@ pub struct Needs {
     /// Centroid sample tables, shared by every system with the same output universe,
     /// resolution and terms (the three Δk systems of Table 2 have one between them).
     pub samples: Vec<SharedSamples>,
+    /// Inputs already emitted by an earlier system, for later systems with the same input
+    /// (the three Δk systems of Table 2 read `e` and `ec` through one pair of partitions).
+    inputs: Vec<SharedInput>,
+}
+
+/// An input partition emitted in one system's module and reused by later systems.
+#[derive(Debug)]
+struct SharedInput {
+    /// The range, universe and terms, as raw bits.
+    key: Vec<u64>,
+    /// The module that emitted it, and the input's name there.
+    module: Ident,
+    name: String,
+    scaling: Ident,
+    cells: Ident,
 }
 
 /// One crate-root table of centroid samples.
@@ -223,6 +249,13 @@ fn samples_key(universe: [f64; 2], resolution: u32, terms: &[Membership]) -> Vec
         key.push(tag);
         key.extend(values.iter().map(|v| v.to_bits()));
     }
+    key
+}
+
+/// The bits that decide an input's scaling and cell function.
+fn input_key(range: [f64; 2], universe: [f64; 2], terms: &[Membership]) -> Vec<u64> {
+    let mut key = vec![range[0].to_bits(), range[1].to_bits()];
+    key.extend(samples_key(universe, 0, terms));
     key
 }
 
@@ -321,7 +354,9 @@ pub fn fuzzy_module(
             if matches!(system.defuzzifier, Defuzzifier::Centroid { .. }) {
                 needs.centroid = true;
             }
-            specialised(system, layout, &chains, &args, &mut names, root, needs)?
+            specialised(
+                system, &module, layout, &chains, &args, &mut names, root, needs,
+            )?
         }
         _ => general(system, &args, &mut names)?,
     };
@@ -347,6 +382,28 @@ struct InputItems {
     items: TokenStream,
     scaling: Ident,
     cells: Ident,
+    /// The module of an earlier system whose items these are (then `items` is empty).
+    owner: Option<(Ident, String)>,
+}
+
+impl InputItems {
+    /// The path of the scaling constant from inside the system's module.
+    fn scaling_path(&self) -> TokenStream {
+        let scaling = &self.scaling;
+        match &self.owner {
+            Some((module, _)) => quote!(super::#module::#scaling),
+            None => quote!(#scaling),
+        }
+    }
+
+    /// The path of the cell function from inside the system's module.
+    fn cells_path(&self) -> TokenStream {
+        let cells = &self.cells;
+        match &self.owner {
+            Some((module, _)) => quote!(super::#module::#cells),
+            None => quote!(#cells),
+        }
+    }
 }
 
 fn input_items(
@@ -407,7 +464,7 @@ fn input_items(
     );
     items.extend(quote! {
         #[doc = #cells_doc]
-        fn #cells(x: f64) -> (usize, [f64; 2]) {
+        pub(super) fn #cells(x: f64) -> (usize, [f64; 2]) {
             #chain_expr
         }
     });
@@ -415,7 +472,40 @@ fn input_items(
         items,
         scaling,
         cells,
+        owner: None,
     }
+}
+
+/// The items of input `k`, or, when an earlier system has emitted an input with the same
+/// range, universe and terms, that system's items (no new items).
+fn shared_input_items(
+    system: &FuzzySystem,
+    module: &Ident,
+    k: usize,
+    boundaries: &[f64],
+    names: &mut Namer,
+    needs: &mut Needs,
+) -> InputItems {
+    let input = &system.inputs[k];
+    let terms: Vec<Membership> = input.terms.iter().map(|t| t.membership).collect();
+    let key = input_key(input.range, input.universe, &terms);
+    if let Some(shared) = needs.inputs.iter().find(|i| i.key == key) {
+        return InputItems {
+            items: TokenStream::new(),
+            scaling: shared.scaling.clone(),
+            cells: shared.cells.clone(),
+            owner: Some((shared.module.clone(), shared.name.clone())),
+        };
+    }
+    let items = input_items(system, k, boundaries, names);
+    needs.inputs.push(SharedInput {
+        key,
+        module: module.clone(),
+        name: input.name.clone(),
+        scaling: items.scaling.clone(),
+        cells: items.cells.clone(),
+    });
+    items
 }
 
 /// Output constants for the centroid: each term's index and membership function, its sample
@@ -438,22 +528,19 @@ fn centroid_items(
         .collect();
     let mut items = TokenStream::new();
     let mut idents = Vec::new();
+    // Only the index is code: the centroid reads the memberships from the sample table.
     for (index, term) in output.terms.iter().enumerate() {
         let ident = names.ident(&term.name, Case::Screaming);
-        let function_ident =
-            names.ident(&format!("{}_{}", output.name, term.name), Case::Screaming);
         let index_lit = Literal::usize_unsuffixed(index);
-        let membership = membership_const(&term.membership);
         let doc = format!(
-            " Output term `{}` of `{}` (its index).",
-            term.name, output.name
+            " Output term `{}` of `{}` (its index): {}.",
+            term.name,
+            output.name,
+            describe(&term.membership)
         );
-        let function_doc = format!(" Membership function of output term `{}`.", term.name);
         items.extend(quote! {
             #[doc = #doc]
             const #ident: usize = #index_lit;
-            #[doc = #function_doc]
-            pub const #function_ident: MembershipFn = #membership;
         });
         idents.push(ident);
     }
@@ -467,45 +554,44 @@ fn centroid_items(
         .iter()
         .map(|&x| kernels.iter().map(|k| k.degree(x)).collect())
         .collect();
-    let blocks: Vec<(Vec<f64>, Vec<usize>, Vec<Vec<f64>>)> = xs
+    let block_terms: Vec<Vec<usize>> = per_sample
         .chunks(CENTROID_LANES)
-        .zip(per_sample.chunks(CENTROID_LANES))
-        .map(|(block_xs, block_degrees)| {
-            let terms: Vec<usize> = (0..kernels.len())
-                .filter(|&t| block_degrees.iter().any(|d| d[t] != 0.0))
-                .collect();
-            let mut lanes_x = block_xs.to_vec();
-            lanes_x.resize(CENTROID_LANES, 0.0);
-            let degrees = terms
-                .iter()
-                .map(|&t| {
-                    let mut row: Vec<f64> = block_degrees.iter().map(|d| d[t]).collect();
-                    row.resize(CENTROID_LANES, 0.0);
-                    row
-                })
-                .collect();
-            (lanes_x, terms, degrees)
+        .map(|block| {
+            (0..kernels.len())
+                .filter(|&t| block.iter().any(|d| d[t] != 0.0))
+                .collect()
         })
         .collect();
-    let width = blocks.iter().map(|b| b.1.len()).max().unwrap_or(0).max(1);
-    let rows = blocks.iter().map(|(lanes_x, terms, degrees)| {
-        let pad = terms.first().copied().unwrap_or(0);
-        let mut terms = terms.clone();
-        terms.resize(width, pad);
-        let mut degrees = degrees.clone();
-        degrees.resize(width, vec![0.0; CENTROID_LANES]);
-        let lanes_x = float_array(lanes_x);
-        let terms = terms.iter().map(|&t| Literal::usize_unsuffixed(t));
-        let degrees = degrees.iter().map(|row| float_array(row));
-        quote!((#lanes_x, [#(#terms),*], [#(#degrees),*]))
-    });
-    let (blocks_lit, width_lit, lanes_lit) = (
-        Literal::usize_unsuffixed(blocks.len()),
+    let width = block_terms.iter().map(Vec::len).max().unwrap_or(0).max(1);
+    let rows = xs
+        .chunks(CENTROID_LANES)
+        .zip(per_sample.chunks(CENTROID_LANES))
+        .zip(&block_terms)
+        .map(|((block_xs, block_degrees), terms)| {
+            let mut lanes_x = block_xs.to_vec();
+            lanes_x.resize(CENTROID_LANES, 0.0);
+            let (pad, non_zero) = (terms.first().copied().unwrap_or(0), terms.len());
+            let mut terms = terms.clone();
+            terms.resize(width, pad);
+            let degrees = terms.iter().enumerate().map(|(j, &t)| {
+                // A padding slot repeats the first term with zero memberships.
+                let mut row: Vec<f64> = if j < non_zero {
+                    block_degrees.iter().map(|d| d[t]).collect()
+                } else {
+                    Vec::new()
+                };
+                row.resize(CENTROID_LANES, 0.0);
+                float_array(&row)
+            });
+            let lanes_x = float_array(&lanes_x);
+            let terms = terms.iter().map(|&t| Literal::usize_unsuffixed(t));
+            quote!((#lanes_x, [#(#terms),*], [#(#degrees),*]))
+        });
+    let (blocks_lit, width_lit) = (
+        Literal::usize_unsuffixed(block_terms.len()),
         Literal::usize_unsuffixed(width),
-        Literal::usize_unsuffixed(CENTROID_LANES),
     );
-    let block_type =
-        quote!(([f64; #lanes_lit], [usize; #width_lit], [[f64; #lanes_lit]; #width_lit]));
+    let block_type = quote!(CentroidBlock<#width_lit>);
     let terms: Vec<Membership> = output.terms.iter().map(|t| t.membership).collect();
     let key = samples_key(output.universe, resolution, &terms);
     let shared = match needs.samples.iter().find(|s| s.key == key) {
@@ -544,7 +630,7 @@ fn centroid_items(
     };
     items.extend(quote! {
         /// The centroid's sample blocks (shared with every system of the same output partition).
-        const SAMPLES: &[#block_type; #blocks_lit] = &super::#shared;
+        const SAMPLES: &[super::#block_type; #blocks_lit] = &super::#shared;
     });
     (items, idents)
 }
@@ -570,8 +656,10 @@ fn centre_items(system: &FuzzySystem, names: &mut Namer) -> (TokenStream, Vec<Id
 }
 
 /// The specialised module body (see the module docs).
+#[allow(clippy::too_many_arguments)]
 fn specialised(
     system: &FuzzySystem,
+    module: &Ident,
     layout: Grid,
     chains: &[Vec<f64>],
     args: &[Ident],
@@ -580,7 +668,7 @@ fn specialised(
     needs: &mut Needs,
 ) -> Result<TokenStream, Error> {
     let inputs: Vec<InputItems> = (0..system.inputs.len())
-        .map(|k| input_items(system, k, &chains[k], names))
+        .map(|k| shared_input_items(system, module, k, &chains[k], names, needs))
         .collect();
     let output = &system.output;
     let output_scaling = scaling_const(output.range, output.universe);
@@ -682,7 +770,7 @@ fn specialised(
         .collect();
     for (k, input) in inputs.iter().enumerate() {
         let (index, degrees) = &cell_locals[k];
-        let (arg, scaling, cells) = (&args[k], &input.scaling, &input.cells);
+        let (arg, scaling, cells) = (&args[k], input.scaling_path(), input.cells_path());
         body.extend(quote! {
             let (#index, #degrees) = #cells(scale_input(#arg, &#scaling));
         });
@@ -719,8 +807,28 @@ fn specialised(
         }
     }
     let universe_range = quote!(OUTPUT.universe, OUTPUT.range);
-    match centroid {
-        Some(_) => {
+    match (centroid, layout) {
+        (Some(_), Grid::Table { rows }) => {
+            // The four fired rules' strengths, `[r][c]` for table cell (row + r, column + c).
+            let columns = 1 - rows;
+            let (kr, kc) = (&cell_locals[rows].0, &cell_locals[columns].0);
+            let (m0, m1) = (&cell_locals[0].1, &cell_locals[1].1);
+            let strength_rows = (0..2usize).map(|r| {
+                let cells = (0..2usize).map(|c| {
+                    let (t0, t1) = if rows == 0 { (r, c) } else { (c, r) };
+                    let (t0, t1) = (Literal::usize_unsuffixed(t0), Literal::usize_unsuffixed(t1));
+                    quote!(AND.apply(#m0[#t0], #m1[#t1]))
+                });
+                quote!([#(#cells),*])
+            });
+            let n_terms = Literal::usize_unsuffixed(output.terms.len());
+            body.extend(quote! {
+                let activation: [f64; #n_terms] = super::fire(&RULES, #kr, #kc, [#(#strength_rows),*]);
+                let crisp = super::centroid(SAMPLES, &activation, IMPLICATION, OUTPUT.universe);
+                affine(crisp, #universe_range)
+            });
+        }
+        (Some(_), Grid::Line) => {
             let n_terms = Literal::usize_unsuffixed(output.terms.len());
             let mut activations = TokenStream::new();
             for (strength, lookup) in &fired {
@@ -737,7 +845,7 @@ fn specialised(
                 affine(crisp, #universe_range)
             });
         }
-        None => {
+        (None, _) => {
             let mut sums = TokenStream::new();
             for (strength, lookup) in &fired {
                 sums.extend(quote! {
@@ -761,11 +869,20 @@ fn specialised(
             });
         }
     }
-    let infer_doc = format!(
+    let mut infer_doc = format!(
         " Evaluates `{}` on physical inputs; NaN if any input is NaN (the caller's fallback \
          catches it). Only the terms and rules that can be non-zero are evaluated.",
         system.name
     );
+    for (input, items) in system.inputs.iter().zip(&inputs) {
+        if let Some((owner, name)) = &items.owner {
+            infer_doc.push_str(&format!(
+                " Input `{}` has the range, universe and terms of input `{name}` of `{owner}` \
+                 and uses its scaling and cells.",
+                input.name
+            ));
+        }
+    }
     Ok(quote! {
         #items
         #[doc = #infer_doc]
@@ -863,11 +980,37 @@ pub fn centroid_support() -> TokenStream {
     quote! {
         use yawc_runtime::kernels::fuzzy::{combine_lanes, Implication, CENTROID_LANES};
 
+        /// One block of `CENTROID_LANES` consecutive centroid samples (the kernel's lanes): the
+        /// sample points, the `K` output terms non-zero at any of them, and those terms'
+        /// memberships at each point.
+        type CentroidBlock<const K: usize> =
+            ([f64; CENTROID_LANES], [usize; K], [[f64; CENTROID_LANES]; K]);
+
         /// Aggregation into a term's activation: the largest strength of its fired rules.
         fn activate<const T: usize>(activation: &mut [f64; T], term: usize, strength: f64) {
             if let Some(slot) = activation.get_mut(term) {
                 *slot = if *slot > strength { *slot } else { strength };
             }
+        }
+
+        /// The activation of every output term from the (at most four) fired rules of a
+        /// two-input rule table: the rule in cell `(row + r, column + c)` fires with
+        /// `strengths[r][c]`, aggregated by max per consequent term.
+        fn fire<const R: usize, const C: usize, const T: usize>(
+            rules: &[[usize; C]; R],
+            row: usize,
+            column: usize,
+            strengths: [[f64; 2]; 2],
+        ) -> [f64; T] {
+            let mut activation = [0.0; T];
+            for (r, strengths) in strengths.iter().enumerate() {
+                for (c, strength) in strengths.iter().enumerate() {
+                    if let Some(&term) = rules.get(row + r).and_then(|cells| cells.get(column + c)) {
+                        activate(&mut activation, term, *strength);
+                    }
+                }
+            }
+            activation
         }
 
         /// Midpoint-rule centroid (fuzzylite's) of the aggregated output set, over the sample
@@ -878,7 +1021,7 @@ pub fn centroid_support() -> TokenStream {
         /// constant.
         #[inline(always)]
         fn centroid<const B: usize, const K: usize, const T: usize>(
-            blocks: &[([f64; CENTROID_LANES], [usize; K], [[f64; CENTROID_LANES]; K]); B],
+            blocks: &[CentroidBlock<K>; B],
             activation: &[f64; T],
             implication: Implication,
             universe: [f64; 2],

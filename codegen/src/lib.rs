@@ -207,7 +207,7 @@ mod tests {
             "impl yawc_runtime::Controller for Controller",
             "pub mod correction",
             "fn stability_terms(x: f64) -> (usize, [f64; 2])",
-            "const DKP_OUT_SAMPLES: [([f64; 4], [usize; 3], [[f64; 4]; 3]); 25] = [",
+            "const DKP_OUT_SAMPLES: [CentroidBlock<3>; 25] = [",
         ] {
             assert!(text.contains(needle), "missing {needle}");
         }
