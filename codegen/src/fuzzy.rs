@@ -38,7 +38,7 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use yawc_dsl::ir::{AndOp, Defuzzifier, FuzzySystem, Implication, Membership};
-use yawc_runtime::kernels::fuzzy::{MembershipFn, CENTROID_LANES};
+use yawc_runtime::kernels::fuzzy::{centroid_point, MembershipFn, CENTROID_LANES};
 
 use crate::constants::{float, float_array};
 use crate::namer::{Case, Namer};
@@ -190,9 +190,8 @@ pub fn grid(system: &FuzzySystem) -> Option<Grid> {
 /// The centroid sample points `x_i = lo + (i + ½)·dx` exactly as the kernel computes them.
 pub fn sample_points(universe: [f64; 2], resolution: u32) -> Vec<f64> {
     let samples = if resolution == 0 { 1 } else { resolution };
-    let dx = (universe[1] - universe[0]) / f64::from(samples);
     (0..samples)
-        .map(|i| universe[0] + (f64::from(i) + 0.5) * dx)
+        .map(|i| centroid_point(universe, samples, i))
         .collect()
 }
 
@@ -327,6 +326,9 @@ pub fn fuzzy_module(
         "AND",
         "IMPLICATION",
         "SAMPLES",
+        "POINTS",
+        "CENTROID_LANES",
+        "centroid_points",
         "SUPPORT",
         "RULES",
         "OUTPUT",
@@ -364,7 +366,7 @@ pub fn fuzzy_module(
         #doc
         pub mod #module {
             #[allow(unused_imports)]
-            use yawc_runtime::kernels::fuzzy::{affine, scale_input, AndOp, Implication, MembershipFn, Scaling};
+            use yawc_runtime::kernels::fuzzy::{affine, centroid_points, scale_input, AndOp, Implication, MembershipFn, Scaling, CENTROID_LANES};
             #body
         }
     };
@@ -546,7 +548,7 @@ fn centroid_items(
     }
     // The samples in blocks of `CENTROID_LANES` consecutive samples, block `b` holding samples
     // `b·L .. b·L + L` (so that lane `j` of every block is the kernel's lane `j`; the last
-    // block is padded with `x = 0` and zero memberships, which add exactly zero). Each block
+    // block is padded with zero memberships, which add exactly zero). Each block
     // keeps the output terms that are non-zero at any of its samples, in term order, padded to
     // `width` terms by repeating the first with zero memberships (a zero membership shapes to
     // zero and leaves the maximum alone).
@@ -563,13 +565,10 @@ fn centroid_items(
         })
         .collect();
     let width = block_terms.iter().map(Vec::len).max().unwrap_or(0).max(1);
-    let rows = xs
+    let rows = per_sample
         .chunks(CENTROID_LANES)
-        .zip(per_sample.chunks(CENTROID_LANES))
         .zip(&block_terms)
-        .map(|((block_xs, block_degrees), terms)| {
-            let mut lanes_x = block_xs.to_vec();
-            lanes_x.resize(CENTROID_LANES, 0.0);
+        .map(|(block_degrees, terms)| {
             let (pad, non_zero) = (terms.first().copied().unwrap_or(0), terms.len());
             let mut terms = terms.clone();
             terms.resize(width, pad);
@@ -583,10 +582,10 @@ fn centroid_items(
                 row.resize(CENTROID_LANES, 0.0);
                 float_array(&row)
             });
-            let lanes_x = float_array(&lanes_x);
             let terms = terms.iter().map(|&t| Literal::usize_unsuffixed(t));
-            quote!((#lanes_x, [#(#terms),*], [#(#degrees),*]))
+            quote!(([#(#terms),*], [#(#degrees),*]))
         });
+    let resolution_lit = Literal::u32_unsuffixed(resolution);
     let (blocks_lit, width_lit) = (
         Literal::usize_unsuffixed(block_terms.len()),
         Literal::usize_unsuffixed(width),
@@ -609,12 +608,12 @@ fn centroid_items(
                 .collect::<Vec<_>>()
                 .join(", ");
             let doc = format!(
-                " Centroid sample points `x_i = lo + (i + ½)·dx` of the output universe [{}, {}] \
-                 ({resolution} samples, midpoint rule) in blocks of {CENTROID_LANES} consecutive \
-                 samples (one per lane of the kernel's sums, the last block padded with zero \
-                 memberships): the points, the output terms non-zero at any of them ({names}), \
-                 and those terms' memberships at each point. Shared by every system with this \
-                 output partition.",
+                " Centroid samples of the output universe [{}, {}] ({resolution} samples, \
+                 midpoint rule) in blocks of {CENTROID_LANES} consecutive samples (one per lane \
+                 of the kernel's sums, the last block padded with zero memberships): per block \
+                 the output terms non-zero at any of its points ({names}) and those terms' \
+                 memberships at each point `x_i = lo + (i + ½)·dx` (each system's `POINTS`). \
+                 Shared by every system with this output partition.",
                 output.universe[0], output.universe[1]
             );
             needs.samples.push(SharedSamples {
@@ -631,6 +630,9 @@ fn centroid_items(
     items.extend(quote! {
         /// The centroid's sample blocks (shared with every system of the same output partition).
         const SAMPLES: &[super::#block_type; #blocks_lit] = &super::#shared;
+        /// The centroid's sample points in the same blocks, computed at compile time by the
+        /// kernel's own formula.
+        const POINTS: [[f64; CENTROID_LANES]; #blocks_lit] = centroid_points(OUTPUT.universe, #resolution_lit);
     });
     (items, idents)
 }
@@ -824,7 +826,7 @@ fn specialised(
             let n_terms = Literal::usize_unsuffixed(output.terms.len());
             body.extend(quote! {
                 let activation: [f64; #n_terms] = super::fire(&RULES, #kr, #kc, [#(#strength_rows),*]);
-                let crisp = super::centroid(SAMPLES, &activation, IMPLICATION, OUTPUT.universe);
+                let crisp = super::centroid(SAMPLES, &POINTS, &activation, IMPLICATION, OUTPUT.universe);
                 affine(crisp, #universe_range)
             });
         }
@@ -841,7 +843,7 @@ fn specialised(
             body.extend(quote! {
                 let mut activation = [0.0; #n_terms];
                 #activations
-                let crisp = super::centroid(SAMPLES, &activation, IMPLICATION, OUTPUT.universe);
+                let crisp = super::centroid(SAMPLES, &POINTS, &activation, IMPLICATION, OUTPUT.universe);
                 affine(crisp, #universe_range)
             });
         }
@@ -981,10 +983,9 @@ pub fn centroid_support() -> TokenStream {
         use yawc_runtime::kernels::fuzzy::{combine_lanes, Implication, CENTROID_LANES};
 
         /// One block of `CENTROID_LANES` consecutive centroid samples (the kernel's lanes): the
-        /// sample points, the `K` output terms non-zero at any of them, and those terms'
-        /// memberships at each point.
-        type CentroidBlock<const K: usize> =
-            ([f64; CENTROID_LANES], [usize; K], [[f64; CENTROID_LANES]; K]);
+        /// `K` output terms non-zero at any of them, and those terms' memberships at each
+        /// sample point.
+        type CentroidBlock<const K: usize> = ([usize; K], [[f64; CENTROID_LANES]; K]);
 
         /// Aggregation into a term's activation: the largest strength of its fired rules.
         fn activate<const T: usize>(activation: &mut [f64; T], term: usize, strength: f64) {
@@ -1022,13 +1023,14 @@ pub fn centroid_support() -> TokenStream {
         #[inline(always)]
         fn centroid<const B: usize, const K: usize, const T: usize>(
             blocks: &[CentroidBlock<K>; B],
+            points: &[[f64; CENTROID_LANES]; B],
             activation: &[f64; T],
             implication: Implication,
             universe: [f64; 2],
         ) -> f64 {
             let mut moment = [0.0; CENTROID_LANES];
             let mut area = [0.0; CENTROID_LANES];
-            for (xs, terms, degrees) in blocks {
+            for ((terms, degrees), xs) in blocks.iter().zip(points) {
                 let strengths = terms.map(|t| activation.get(t).copied().unwrap_or(0.0));
                 if !strengths.iter().any(|s| *s > 0.0) {
                     continue;

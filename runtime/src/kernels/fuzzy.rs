@@ -283,6 +283,38 @@ pub fn evaluate(system: &FuzzySystem<'_>, inputs: &[f64], activation: &mut [f64]
 /// implementation may skip it.
 pub const CENTROID_LANES: usize = 4;
 
+/// Sample point `i` of the centroid over `universe` with `samples` samples (step 4):
+/// `x_i = lo + (i + ½)·dx`, `dx = (hi − lo) / samples`. A `const fn`, so that generated code
+/// can compute the same points at compile time.
+pub const fn centroid_point(universe: [f64; 2], samples: u32, i: u32) -> f64 {
+    let dx = (universe[1] - universe[0]) / samples as f64;
+    universe[0] + (i as f64 + 0.5) * dx
+}
+
+/// Every sample point of a centroid with `resolution` samples (0 counts as 1, as in
+/// [`evaluate`]) in `B` blocks of [`CENTROID_LANES`]: lane `j` of block `b` is sample
+/// `b · CENTROID_LANES + j`, and lanes past the last sample are 0.
+pub const fn centroid_points<const B: usize>(
+    universe: [f64; 2],
+    resolution: u32,
+) -> [[f64; CENTROID_LANES]; B] {
+    let samples = if resolution == 0 { 1 } else { resolution };
+    let mut points = [[0.0; CENTROID_LANES]; B];
+    let mut b = 0;
+    while b < B {
+        let mut j = 0;
+        while j < CENTROID_LANES {
+            let i = b * CENTROID_LANES + j;
+            if i < samples as usize {
+                points[b][j] = centroid_point(universe, samples, i as u32);
+            }
+            j += 1;
+        }
+        b += 1;
+    }
+    points
+}
+
 /// The centroid's lanes combined in a fixed tree: `(l₀ + l₁) + (l₂ + l₃)`.
 #[inline]
 pub fn combine_lanes(lanes: &[f64; CENTROID_LANES]) -> f64 {
@@ -298,7 +330,6 @@ fn centroid(
     resolution: u32,
 ) -> f64 {
     let samples = if resolution == 0 { 1 } else { resolution };
-    let dx = (universe[1] - universe[0]) / f64::from(samples);
     let mut moment = [0.0; CENTROID_LANES];
     let mut area = [0.0; CENTROID_LANES];
     let mut i = 0;
@@ -307,7 +338,7 @@ fn centroid(
             if i >= samples {
                 break;
             }
-            let x = universe[0] + (f64::from(i) + 0.5) * dx;
+            let x = centroid_point(universe, samples, i);
             let mut membership = 0.0;
             for (term, &strength) in system.output_terms.iter().zip(activation.iter()) {
                 if strength > 0.0 {
