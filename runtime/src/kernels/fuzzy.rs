@@ -332,26 +332,20 @@ fn centroid(
     let samples = if resolution == 0 { 1 } else { resolution };
     let mut moment = [0.0; CENTROID_LANES];
     let mut area = [0.0; CENTROID_LANES];
-    let mut i = 0;
-    while i < samples {
-        for (moment, area) in moment.iter_mut().zip(area.iter_mut()) {
-            if i >= samples {
-                break;
+    for i in 0..samples {
+        let x = centroid_point(universe, samples, i);
+        let mut membership = 0.0;
+        for (term, &strength) in system.output_terms.iter().zip(activation.iter()) {
+            if strength > 0.0 {
+                membership = max(
+                    membership,
+                    system.implication.apply(strength, term.degree(x)),
+                );
             }
-            let x = centroid_point(universe, samples, i);
-            let mut membership = 0.0;
-            for (term, &strength) in system.output_terms.iter().zip(activation.iter()) {
-                if strength > 0.0 {
-                    membership = max(
-                        membership,
-                        system.implication.apply(strength, term.degree(x)),
-                    );
-                }
-            }
-            *moment += x * membership;
-            *area += membership;
-            i += 1;
         }
+        let lane = i as usize % CENTROID_LANES;
+        moment[lane] += x * membership;
+        area[lane] += membership;
     }
     let (moment, area) = (combine_lanes(&moment), combine_lanes(&area));
     if area > 0.0 {
