@@ -6,7 +6,7 @@ use quote::quote;
 use yawc_dsl::ir::Strategy;
 
 use crate::constants::vehicle_constants;
-use crate::fuzzy::{centroid_support, fuzzy_module, Needs};
+use crate::fuzzy::{centroid_support, chain_support, fuzzy_module, Needs};
 use crate::namer::{Case, Namer};
 use crate::pid::gains_const;
 use crate::schedule::schedule_fn;
@@ -19,6 +19,7 @@ const ROOT_RESERVED: &[&str] = &[
     "Command",
     "CentroidBlock",
     "activate",
+    "chain_cell",
     "fire",
     "centroid",
     "combine_lanes",
@@ -107,6 +108,9 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
         let emitted = fuzzy_module(system, &mut root, &mut needs)?;
         out.extend(emitted.tokens.clone());
         systems.push(emitted);
+    }
+    if needs.chain {
+        out.extend(chain_support());
     }
     if needs.centroid {
         out.extend(centroid_support());

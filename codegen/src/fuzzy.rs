@@ -200,6 +200,8 @@ pub fn sample_points(universe: [f64; 2], resolution: u32) -> Vec<f64> {
 pub struct Needs {
     /// The shared `activate` and `centroid` functions.
     pub centroid: bool,
+    /// The shared `chain_cell` function (every specialised system).
+    pub chain: bool,
     /// Centroid sample tables, shared by every system with the same output universe,
     /// resolution and terms (the three Δk systems of Table 2 have one between them).
     pub samples: Vec<SharedSamples>,
@@ -217,7 +219,8 @@ struct SharedInput {
     module: Ident,
     name: String,
     scaling: Ident,
-    cells: Ident,
+    terms: Ident,
+    peaks: Ident,
 }
 
 /// One crate-root table of centroid samples.
@@ -353,6 +356,7 @@ pub fn fuzzy_module(
         .collect();
     let body = match (grid(system), chains) {
         (Some(layout), Some(chains)) => {
+            needs.chain = true;
             if matches!(system.defuzzifier, Defuzzifier::Centroid { .. }) {
                 needs.centroid = true;
             }
@@ -383,28 +387,21 @@ fn scaling_const(range: [f64; 2], universe: [f64; 2]) -> TokenStream {
 struct InputItems {
     items: TokenStream,
     scaling: Ident,
-    cells: Ident,
+    terms: Ident,
+    peaks: Ident,
     /// The module of an earlier system whose items these are (then `items` is empty).
     owner: Option<(Ident, String)>,
 }
 
 impl InputItems {
-    /// The path of the scaling constant from inside the system's module.
-    fn scaling_path(&self) -> TokenStream {
-        let scaling = &self.scaling;
-        match &self.owner {
-            Some((module, _)) => quote!(super::#module::#scaling),
-            None => quote!(#scaling),
-        }
-    }
-
-    /// The path of the cell function from inside the system's module.
-    fn cells_path(&self) -> TokenStream {
-        let cells = &self.cells;
-        match &self.owner {
-            Some((module, _)) => quote!(super::#module::#cells),
-            None => quote!(#cells),
-        }
+    /// `(k, [μ_k, μ_(k+1)])` of the physical input `arg`, from inside the system's module.
+    fn cell(&self, arg: &Ident) -> TokenStream {
+        let (scaling, terms, peaks) = (&self.scaling, &self.terms, &self.peaks);
+        let prefix = match &self.owner {
+            Some((module, _)) => quote!(super::#module::),
+            None => TokenStream::new(),
+        };
+        quote!(super::chain_cell(scale_input(#arg, &#prefix #scaling), &#prefix #terms, &#prefix #peaks))
     }
 }
 
@@ -421,59 +418,41 @@ fn input_items(
         " Input `{}`: physical range [{}, {}] mapped onto the universe [{}, {}] and clamped.",
         input.name, input.range[0], input.range[1], input.universe[0], input.universe[1]
     );
-    let mut items = quote! {
-        #[doc = #scaling_doc]
-        pub const #scaling: Scaling = #scaling_value;
-    };
-    let mut term_idents = Vec::new();
-    for term in &input.terms {
-        let ident = names.ident(&format!("{}_{}", input.name, term.name), Case::Screaming);
-        let value = membership_const(&term.membership);
-        let doc = format!(" Term `{}` of input `{}`.", term.name, input.name);
-        items.extend(quote! {
-            #[doc = #doc]
-            pub const #ident: MembershipFn = #value;
-        });
-        term_idents.push(ident);
-    }
-    let cells = names.ident(&format!("{}_terms", input.name), Case::Snake);
-    let n = term_idents.len();
-    // Cell k covers [p_k, p_{k+1}); the chain of `if`s tests the upper boundaries in order.
-    let mut arms = Vec::new();
-    for (cell, boundary) in boundaries.iter().enumerate() {
-        let (t0, t1) = (&term_idents[cell], &term_idents[cell + 1]);
-        let index = Literal::usize_unsuffixed(cell);
-        let boundary = float(*boundary);
-        arms.push(quote! {
-            if x < #boundary {
-                (#index, [#t0.degree(x), #t1.degree(x)])
-            }
-        });
-    }
-    let last = Literal::usize_unsuffixed(n - 2);
-    let (t0, t1) = (&term_idents[n - 2], &term_idents[n - 1]);
-    let last_arm = quote!({ (#last, [#t0.degree(x), #t1.degree(x)]) });
-    let chain_expr = if arms.is_empty() {
-        last_arm
-    } else {
-        quote!(#(#arms else)* #last_arm)
-    };
-    let cells_doc = format!(
-        " The index `k` of the first of the two adjacent terms of `{}` that can be non-zero at \
-         the scaled input `x`, and their memberships `[μ_k(x), μ_(k+1)(x)]`; every other term is \
-         exactly zero there (the terms form a chain split at their peaks).",
+    let terms = names.ident(&format!("{}_terms", input.name), Case::Screaming);
+    let peaks = names.ident(&format!("{}_peaks", input.name), Case::Screaming);
+    let values = input.terms.iter().map(|t| membership_const(&t.membership));
+    let n_terms = Literal::usize_unsuffixed(input.terms.len());
+    let term_names = input
+        .terms
+        .iter()
+        .map(|t| t.name.as_str())
+        .collect::<Vec<_>>()
+        .join(" ");
+    let terms_doc = format!(
+        " The terms of input `{}`, in order: {term_names}. They form a chain split at their \
+         inner peaks (see `chain_cell`).",
         input.name
     );
-    items.extend(quote! {
-        #[doc = #cells_doc]
-        pub(super) fn #cells(x: f64) -> (usize, [f64; 2]) {
-            #chain_expr
-        }
-    });
+    let peaks_doc = format!(
+        " The inner term peaks of input `{}`: cell `k` is `[p_k, p_(k+1))`, the first extended \
+         to −∞ and the last to +∞.",
+        input.name
+    );
+    let n_peaks = Literal::usize_unsuffixed(boundaries.len());
+    let boundaries = boundaries.iter().map(|&b| float(b));
+    let items = quote! {
+        #[doc = #scaling_doc]
+        pub const #scaling: Scaling = #scaling_value;
+        #[doc = #terms_doc]
+        pub const #terms: [MembershipFn; #n_terms] = [#(#values),*];
+        #[doc = #peaks_doc]
+        pub const #peaks: [f64; #n_peaks] = [#(#boundaries),*];
+    };
     InputItems {
         items,
         scaling,
-        cells,
+        terms,
+        peaks,
         owner: None,
     }
 }
@@ -495,7 +474,8 @@ fn shared_input_items(
         return InputItems {
             items: TokenStream::new(),
             scaling: shared.scaling.clone(),
-            cells: shared.cells.clone(),
+            terms: shared.terms.clone(),
+            peaks: shared.peaks.clone(),
             owner: Some((shared.module.clone(), shared.name.clone())),
         };
     }
@@ -505,7 +485,8 @@ fn shared_input_items(
         module: module.clone(),
         name: input.name.clone(),
         scaling: items.scaling.clone(),
-        cells: items.cells.clone(),
+        terms: items.terms.clone(),
+        peaks: items.peaks.clone(),
     });
     items
 }
@@ -772,9 +753,9 @@ fn specialised(
         .collect();
     for (k, input) in inputs.iter().enumerate() {
         let (index, degrees) = &cell_locals[k];
-        let (arg, scaling, cells) = (&args[k], input.scaling_path(), input.cells_path());
+        let cell = input.cell(&args[k]);
         body.extend(quote! {
-            let (#index, #degrees) = #cells(scale_input(#arg, &#scaling));
+            let (#index, #degrees) = #cell;
         });
     }
     // The fired rules, in rule order (row-major in the table), with their strengths.
@@ -880,7 +861,7 @@ fn specialised(
         if let Some((owner, name)) = &items.owner {
             infer_doc.push_str(&format!(
                 " Input `{}` has the range, universe and terms of input `{name}` of `{owner}` \
-                 and uses its scaling and cells.",
+                 and uses its scaling, terms and peaks.",
                 input.name
             ));
         }
@@ -975,6 +956,25 @@ fn general(system: &FuzzySystem, args: &[Ident], names: &mut Namer) -> Result<To
             yawc_runtime::kernels::fuzzy::evaluate(&SYSTEM, &[#(#args),*], &mut activation)
         }
     })
+}
+
+/// The crate-root cell function shared by every specialised system's inputs (see [`chain`]).
+pub fn chain_support() -> TokenStream {
+    quote! {
+        /// The index `k` of the first of the two adjacent terms of a chain partition that can be
+        /// non-zero at the scaled input `x`, and their memberships `[μ_k(x), μ_(k+1)(x)]`:
+        /// cell `k` is `[p_k, p_(k+1))` of the inner peaks (the first extended to −∞, the last
+        /// to +∞), and every other term is exactly zero there.
+        fn chain_cell<const N: usize, const M: usize>(
+            x: f64,
+            terms: &[yawc_runtime::kernels::fuzzy::MembershipFn; N],
+            peaks: &[f64; M],
+        ) -> (usize, [f64; 2]) {
+            let k = peaks.iter().position(|p| x < *p).unwrap_or(M);
+            let degree = |j: usize| terms.get(j).map_or(0.0, |t| t.degree(x));
+            (k, [degree(k), degree(k + 1)])
+        }
+    }
 }
 
 /// The crate-root items shared by every specialised centroid system.

@@ -206,7 +206,8 @@ mod tests {
             "pub const MASS: f64 = 1411.0;",
             "impl yawc_runtime::Controller for Controller",
             "pub mod correction",
-            "fn stability_terms(x: f64) -> (usize, [f64; 2])",
+            "fn chain_cell<const N: usize, const M: usize>(",
+            "pub const STABILITY_TERMS: [MembershipFn; 7] = [",
             "const DKP_OUT_SAMPLES: [CentroidBlock<3>; 25] = [",
         ] {
             assert!(text.contains(needle), "missing {needle}");
