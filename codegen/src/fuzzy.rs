@@ -561,7 +561,12 @@ fn centroid_items(
                     Vec::new()
                 };
                 row.resize(CENTROID_LANES, 0.0);
-                float_array(&row)
+                if row.iter().all(|d| d.to_bits() == 0) {
+                    let lanes = Literal::usize_unsuffixed(CENTROID_LANES);
+                    quote!([0.0; #lanes])
+                } else {
+                    float_array(&row)
+                }
             });
             let terms = terms.iter().map(|&t| Literal::usize_unsuffixed(t));
             quote!(([#(#terms),*], [#(#degrees),*]))
