@@ -10,10 +10,11 @@
 //! grid exactly once — the generated `infer` does only the work that can be non-zero:
 //!
 //! 1. each input is scaled by the kernel's `scale_input` (same constants);
-//! 2. a comparison chain against the term peaks picks the two adjacent terms that can be
-//!    non-zero at the input (every other term is *exactly* 0 there, by the chain conditions and
-//!    the kernel's membership formulas), and only those two are evaluated, by the kernel's
-//!    `MembershipFn::degree`;
+//! 2. the crate-root `chain_cell` compares the scaled input with the inner term peaks and picks
+//!    the two adjacent terms that can be non-zero there (every other term is *exactly* 0 there,
+//!    by the chain conditions and the kernel's membership formulas), and only those two are
+//!    evaluated, by the kernel's `MembershipFn::degree`; a later system whose input has the
+//!    same range, universe and terms as an earlier one uses that system's constants;
 //! 3. only the (at most four) rules of those terms get a strength, by the kernel's `AndOp`;
 //! 4. the fired rules' strengths are aggregated per output term (max, as the kernel does);
 //! 5. the centroid uses output-term memberships precomputed at generation time *by the kernel's
@@ -29,8 +30,8 @@
 //! maximum with an exact zero does not change a `f64` partial sum (one that starts at +0 can
 //! never become −0, since a rounded sum of non-zero values that cancels is +0). A term that
 //! did not fire (strength 0) shapes to exactly 0 under min and product implication, so the
-//! block loop needs no branch per term. Because min and product are monotone, the per-rule maximum equals
-//! the kernel's per-term activation maximum bit for bit. The differential tests in
+//! block loop needs no branch per term. Because min and product are monotone, the per-rule
+//! maximum equals the kernel's per-term activation maximum bit for bit. The differential tests in
 //! `tests/codegen_differential.rs` compare every system on dense grids and random inputs.
 //!
 //! Systems of any other shape get the general kernel with the system baked in as a `const`.
@@ -254,7 +255,7 @@ fn samples_key(universe: [f64; 2], resolution: u32, terms: &[Membership]) -> Vec
     key
 }
 
-/// The bits that decide an input's scaling and cell function.
+/// The bits that decide an input's scaling, terms and cell peaks.
 fn input_key(range: [f64; 2], universe: [f64; 2], terms: &[Membership]) -> Vec<u64> {
     let mut key = vec![range[0].to_bits(), range[1].to_bits()];
     key.extend(samples_key(universe, 0, terms));
@@ -383,7 +384,7 @@ fn scaling_const(range: [f64; 2], universe: [f64; 2]) -> TokenStream {
     quote!(Scaling { range: #range, universe: #universe })
 }
 
-/// Per input: its `Scaling`, its term constants, and the cell function picking two terms.
+/// Per input: its `Scaling`, its terms and the inner peaks `chain_cell` splits them at.
 struct InputItems {
     items: TokenStream,
     scaling: Ident,

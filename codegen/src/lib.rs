@@ -114,13 +114,17 @@
 //!
 //! # Where the time goes
 //!
-//! A generated step of `adaptive` spends about a third of its time in the active-set solve
-//! (the runtime's fixed-size kernel, shared with the interpreter) and most of the rest in the
-//! four 100-sample centroids. Those sums are sequential by construction: adding the samples in
-//! another order (or analytically) would change the rounding and break the bit-for-bit
-//! agreement with the interpreter, so a step cannot get much below the solve plus four
-//! 50-odd-sample sums. `benches/codegen.rs` measures the step next to the interpreter's on the
-//! same closed-loop sensor trace, and the text-to-Rust time.
+//! A generated step of `adaptive` spends about half of its time in the four 100-sample
+//! centroids and a third in the active-set solve (the runtime's fixed-size kernel, shared with
+//! the interpreter, whose arithmetic the generated code may not reorder). The centroid sums
+//! are taken in the kernel's fixed lane order (`CENTROID_LANES` partial sums, see
+//! `yawc_runtime::kernels::fuzzy`), so the generated loop works on blocks of four samples with
+//! no serial chain of additions; what is left is the shaping of the (up to three) terms of
+//! each block where a fired term is non-zero. Generation time is mostly syn parsing and
+//! prettyplease printing, in proportion to the tokens emitted, which is why systems share
+//! sample tables, input partitions and the `chain_cell`, `fire` and `centroid` helpers.
+//! `benches/codegen.rs` measures the step next to the interpreter's on the same closed-loop
+//! sensor trace, and the text-to-Rust time.
 //!
 //! # What is not supported
 //!
