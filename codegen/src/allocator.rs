@@ -64,14 +64,15 @@ pub fn allocation_consts(allocation: &Allocation, vehicle: &Vehicle) -> TokenStr
             /// Whether Γ divides by each wheel's μ (eq 14).
             const FRICTION_IN_COST: bool = #friction_in_cost;
         });
+        items.extend(wheel_limit(&optimal.bounds));
     }
     items
 }
 
 /// One wheel's symmetric torque limit, with only the enabled bounds, in the kernel's order
 /// (`wheel_bounds`: start at +∞, tighten by the motor, then by the friction ellipse).
-fn wheel_limit(bounds: &Bounds, wheel: usize) -> TokenStream {
-    let i = Literal::usize_unsuffixed(wheel);
+fn wheel_limit(bounds: &Bounds) -> TokenStream {
+    let i = quote!(I);
     let mut body = quote!(let mut limit = f64::INFINITY;);
     if bounds.motor {
         body.extend(quote! {
@@ -95,7 +96,14 @@ fn wheel_limit(bounds: &Bounds, wheel: usize) -> TokenStream {
             }
         });
     }
-    quote!({ #body limit })
+    quote! {
+        /// Wheel `I`'s symmetric torque limit (eqs 9–11), tightened by the enabled bounds in
+        /// the kernel's order (`wheel_bounds`: +∞, then the motor, then the friction ellipse).
+        fn wheel_limit<const I: usize>(sensors: &Sensors) -> f64 {
+            #body
+            limit
+        }
+    }
 }
 
 /// Eq 8's effectiveness matrix B for the current steer angle, unrolled with the geometry baked
@@ -143,7 +151,10 @@ pub fn allocation_stage(allocation: &Allocation, env: &Env<'_>) -> TokenStream {
 
 /// Bounds, weights, the problem and the warm-started active-set solve (eqs 9–17).
 fn optimal_solve(optimal: &OptimalAllocation, env: &Env<'_>) -> TokenStream {
-    let limits = (0..4).map(|w| wheel_limit(&optimal.bounds, w));
+    let limits = (0..4usize).map(|w| {
+        let w = Literal::usize_unsuffixed(w);
+        quote!(wheel_limit::<#w>(sensors))
+    });
     let fx_weight = expr(&optimal.demand_weight[0], env);
     let mz_weight = expr(&optimal.demand_weight[1], env);
     let xi = expr(&optimal.xi, env);

@@ -19,6 +19,7 @@ const ROOT_RESERVED: &[&str] = &[
     "Command",
     "CentroidBlock",
     "activate",
+    "wheel_limit",
     "chain_cell",
     "fire",
     "centroid",

@@ -798,21 +798,17 @@ fn specialised(
     let universe_range = quote!(OUTPUT.universe, OUTPUT.range);
     match (centroid, layout) {
         (Some(_), Grid::Table { rows }) => {
-            // The four fired rules' strengths, `[r][c]` for table cell (row + r, column + c).
+            // A rule's strength folds the inputs in input order: AND(μ_input0, μ_input1).
             let columns = 1 - rows;
-            let (kr, kc) = (&cell_locals[rows].0, &cell_locals[columns].0);
-            let (m0, m1) = (&cell_locals[0].1, &cell_locals[1].1);
-            let strength_rows = (0..2usize).map(|r| {
-                let cells = (0..2usize).map(|c| {
-                    let (t0, t1) = if rows == 0 { (r, c) } else { (c, r) };
-                    let (t0, t1) = (Literal::usize_unsuffixed(t0), Literal::usize_unsuffixed(t1));
-                    quote!(AND.apply(#m0[#t0], #m1[#t1]))
-                });
-                quote!([#(#cells),*])
-            });
+            let ((kr, mr), (kc, mc)) = (&cell_locals[rows], &cell_locals[columns]);
+            let and = if rows == 0 {
+                quote!(|row, column| AND.apply(row, column))
+            } else {
+                quote!(|row, column| AND.apply(column, row))
+            };
             let n_terms = Literal::usize_unsuffixed(output.terms.len());
             body.extend(quote! {
-                let activation: [f64; #n_terms] = super::fire(&RULES, #kr, #kc, [#(#strength_rows),*]);
+                let activation: [f64; #n_terms] = super::fire(&RULES, (#kr, #mr), (#kc, #mc), #and);
                 let crisp = super::centroid(SAMPLES, &POINTS, &activation, IMPLICATION, OUTPUT.universe);
                 affine(crisp, #universe_range)
             });
@@ -1001,19 +997,19 @@ pub fn centroid_support() -> TokenStream {
         }
 
         /// The activation of every output term from the (at most four) fired rules of a
-        /// two-input rule table: the rule in cell `(row + r, column + c)` fires with
-        /// `strengths[r][c]`, aggregated by max per consequent term.
+        /// two-input rule table: the rule in cell `(k_row + r, k_column + c)` fires with
+        /// `and(μ_row[r], μ_column[c])`, aggregated by max per consequent term.
         fn fire<const R: usize, const C: usize, const T: usize>(
             rules: &[[usize; C]; R],
-            row: usize,
-            column: usize,
-            strengths: [[f64; 2]; 2],
+            (k_row, mu_row): (usize, [f64; 2]),
+            (k_column, mu_column): (usize, [f64; 2]),
+            and: impl Fn(f64, f64) -> f64,
         ) -> [f64; T] {
             let mut activation = [0.0; T];
-            for (r, strengths) in strengths.iter().enumerate() {
-                for (c, strength) in strengths.iter().enumerate() {
-                    if let Some(&term) = rules.get(row + r).and_then(|cells| cells.get(column + c)) {
-                        activate(&mut activation, term, *strength);
+            for (r, row) in mu_row.iter().enumerate() {
+                for (c, column) in mu_column.iter().enumerate() {
+                    if let Some(&term) = rules.get(k_row + r).and_then(|cells| cells.get(k_column + c)) {
+                        activate(&mut activation, term, and(*row, *column));
                     }
                 }
             }
