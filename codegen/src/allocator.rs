@@ -1,8 +1,9 @@
 //! Emission of stage 5, torque allocation (paper eqs 8–17), unrolled for the four wheels.
 //!
-//! The effectiveness matrix B (eq 8) and the per-wheel bounds are written out wheel by wheel
-//! with the geometry, the motor envelope and each wheel's tyre stiffness baked in, only for the
-//! bounds the strategy enables; the weights (eqs 12–14) and the fixed-size active-set solve call
+//! The effectiveness matrix B (eq 8) is written out wheel by wheel with the geometry baked in;
+//! the per-wheel bounds are one `wheel_limit::<I>` function with the wheel a const parameter
+//! (monomorphised once per wheel), with the motor envelope and each wheel's tyre stiffness
+//! baked in, only for the bounds the strategy enables; the weights (eqs 12–14) and the fixed-size active-set solve call
 //! the runtime kernels the interpreter calls, in the same order.
 
 use proc_macro2::{Literal, TokenStream};

@@ -100,7 +100,8 @@
 //! chain (the `uniform` partition does) only the two terms per input that can be non-zero are
 //! evaluated and only their (at most four) rules fire; the centroid reads output memberships
 //! precomputed at generation time and sums only where a fired term is non-zero. Effectiveness
-//! matrix and bounds are unrolled per wheel with only the bounds the strategy enables.
+//! matrix and bounds are specialised per wheel (constant indices) with only the bounds the
+//! strategy enables.
 //!
 //! # Agreement with the interpreter
 //!
