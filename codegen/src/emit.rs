@@ -6,7 +6,7 @@ use quote::quote;
 use yawc_dsl::ir::Strategy;
 
 use crate::constants::vehicle_constants;
-use crate::fuzzy::{centroid_support, fuzzy_module, Needs};
+use crate::fuzzy::{centroid_support, chain_support, fuzzy_module, Needs};
 use crate::namer::{Case, Namer};
 use crate::pid::gains_const;
 use crate::schedule::schedule_fn;
@@ -17,9 +17,15 @@ const ROOT_RESERVED: &[&str] = &[
     "Controller",
     "Sensors",
     "Command",
-    "CentroidSample",
+    "CentroidBlock",
     "activate",
+    "wheel_limit",
+    "chain_cell",
+    "fire",
     "centroid",
+    "combine_lanes",
+    "Implication",
+    "CENTROID_LANES",
     "math",
     "BICYCLE",
     "MOTOR",
@@ -103,6 +109,9 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
         let emitted = fuzzy_module(system, &mut root, &mut needs)?;
         out.extend(emitted.tokens.clone());
         systems.push(emitted);
+    }
+    if needs.chain {
+        out.extend(chain_support());
     }
     if needs.centroid {
         out.extend(centroid_support());

@@ -10,21 +10,28 @@
 //! grid exactly once — the generated `infer` does only the work that can be non-zero:
 //!
 //! 1. each input is scaled by the kernel's `scale_input` (same constants);
-//! 2. a comparison chain against the term peaks picks the two adjacent terms that can be
-//!    non-zero at the input (every other term is *exactly* 0 there, by the chain conditions and
-//!    the kernel's membership formulas), and only those two are evaluated, by the kernel's
-//!    `MembershipFn::degree`;
+//! 2. the crate-root `chain_cell` compares the scaled input with the inner term peaks and picks
+//!    the two adjacent terms that can be non-zero there (every other term is *exactly* 0 there,
+//!    by the chain conditions and the kernel's membership formulas), and only those two are
+//!    evaluated, by the kernel's `MembershipFn::degree`; a later system whose input has the
+//!    same range, universe and terms as an earlier one uses that system's constants;
 //! 3. only the (at most four) rules of those terms get a strength, by the kernel's `AndOp`;
 //! 4. the fired rules' strengths are aggregated per output term (max, as the kernel does);
 //! 5. the centroid uses output-term memberships precomputed at generation time *by the kernel's
-//!    own `degree` at the kernel's own sample points* `x_i = lo + (i + ½)·dx`, keeps per sample
-//!    only the terms that are non-zero there (two for a uniform partition), and sums only over
-//!    the samples where an activated term is non-zero.
+//!    own `degree` at the kernel's own sample points* `x_i = lo + (i + ½)·dx`, grouped in
+//!    blocks of `CENTROID_LANES` consecutive samples aligned with the kernel's lanes (sample `i`
+//!    is lane `i % CENTROID_LANES` in both), keeps per block only the terms that are non-zero
+//!    somewhere in it (three for a uniform partition), sums only over the blocks where an
+//!    activated term is non-zero, and combines the lanes with the kernel's `combine_lanes`.
+//!    Within a block the lanes are independent, so the loop has no serial chain of additions
+//!    beyond the one per lane that the kernel has too.
 //!
 //! Each skipped quantity is exactly zero in the general evaluation, and adding or taking the
-//! maximum with an exact zero does not change a non-negative `f64` (a partial sum that starts at
-//! +0 can never become −0). Because min and product are monotone, the per-rule maximum equals
-//! the kernel's per-term activation maximum bit for bit. The differential tests in
+//! maximum with an exact zero does not change a `f64` partial sum (one that starts at +0 can
+//! never become −0, since a rounded sum of non-zero values that cancels is +0). A term that
+//! did not fire (strength 0) shapes to exactly 0 under min and product implication, so the
+//! block loop needs no branch per term. Because min and product are monotone, the per-rule
+//! maximum equals the kernel's per-term activation maximum bit for bit. The differential tests in
 //! `tests/codegen_differential.rs` compare every system on dense grids and random inputs.
 //!
 //! Systems of any other shape get the general kernel with the system baked in as a `const`.
@@ -32,7 +39,7 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 use yawc_dsl::ir::{AndOp, Defuzzifier, FuzzySystem, Implication, Membership};
-use yawc_runtime::kernels::fuzzy::MembershipFn;
+use yawc_runtime::kernels::fuzzy::{centroid_point, MembershipFn, CENTROID_LANES};
 
 use crate::constants::{float, float_array};
 use crate::namer::{Case, Namer};
@@ -72,6 +79,17 @@ fn membership_const(m: &Membership) -> TokenStream {
             let (a, b) = (float(a), float(b));
             quote!(MembershipFn::ShoulderRight { a: #a, b: #b })
         }
+    }
+}
+
+/// A membership function in words, for doc comments.
+fn describe(m: &Membership) -> String {
+    match *m {
+        Membership::Triangle { a, b, c } => format!("triangle {a}, {b}, {c}"),
+        Membership::Trapezoid { a, b, c, d } => format!("trapezoid {a}, {b}, {c}, {d}"),
+        Membership::Gaussian { mean, sigma } => format!("gaussian mean {mean}, sigma {sigma}"),
+        Membership::ShoulderLeft { a, b } => format!("left shoulder {a}, {b}"),
+        Membership::ShoulderRight { a, b } => format!("right shoulder {a}, {b}"),
     }
 }
 
@@ -173,9 +191,8 @@ pub fn grid(system: &FuzzySystem) -> Option<Grid> {
 /// The centroid sample points `x_i = lo + (i + ½)·dx` exactly as the kernel computes them.
 pub fn sample_points(universe: [f64; 2], resolution: u32) -> Vec<f64> {
     let samples = if resolution == 0 { 1 } else { resolution };
-    let dx = (universe[1] - universe[0]) / f64::from(samples);
     (0..samples)
-        .map(|i| universe[0] + (f64::from(i) + 0.5) * dx)
+        .map(|i| centroid_point(universe, samples, i))
         .collect()
 }
 
@@ -184,9 +201,27 @@ pub fn sample_points(universe: [f64; 2], resolution: u32) -> Vec<f64> {
 pub struct Needs {
     /// The shared `activate` and `centroid` functions.
     pub centroid: bool,
+    /// The shared `chain_cell` function (every specialised system).
+    pub chain: bool,
     /// Centroid sample tables, shared by every system with the same output universe,
     /// resolution and terms (the three Δk systems of Table 2 have one between them).
     pub samples: Vec<SharedSamples>,
+    /// Inputs already emitted by an earlier system, for later systems with the same input
+    /// (the three Δk systems of Table 2 read `e` and `ec` through one pair of partitions).
+    inputs: Vec<SharedInput>,
+}
+
+/// An input partition emitted in one system's module and reused by later systems.
+#[derive(Debug)]
+struct SharedInput {
+    /// The range, universe and terms, as raw bits.
+    key: Vec<u64>,
+    /// The module that emitted it, and the input's name there.
+    module: Ident,
+    name: String,
+    scaling: Ident,
+    terms: Ident,
+    peaks: Ident,
 }
 
 /// One crate-root table of centroid samples.
@@ -217,6 +252,13 @@ fn samples_key(universe: [f64; 2], resolution: u32, terms: &[Membership]) -> Vec
         key.push(tag);
         key.extend(values.iter().map(|v| v.to_bits()));
     }
+    key
+}
+
+/// The bits that decide an input's scaling, terms and cell peaks.
+fn input_key(range: [f64; 2], universe: [f64; 2], terms: &[Membership]) -> Vec<u64> {
+    let mut key = vec![range[0].to_bits(), range[1].to_bits()];
+    key.extend(samples_key(universe, 0, terms));
     key
 }
 
@@ -288,6 +330,9 @@ pub fn fuzzy_module(
         "AND",
         "IMPLICATION",
         "SAMPLES",
+        "POINTS",
+        "CENTROID_LANES",
+        "centroid_points",
         "SUPPORT",
         "RULES",
         "OUTPUT",
@@ -312,10 +357,13 @@ pub fn fuzzy_module(
         .collect();
     let body = match (grid(system), chains) {
         (Some(layout), Some(chains)) => {
+            needs.chain = true;
             if matches!(system.defuzzifier, Defuzzifier::Centroid { .. }) {
                 needs.centroid = true;
             }
-            specialised(system, layout, &chains, &args, &mut names, root, needs)?
+            specialised(
+                system, &module, layout, &chains, &args, &mut names, root, needs,
+            )?
         }
         _ => general(system, &args, &mut names)?,
     };
@@ -323,7 +371,7 @@ pub fn fuzzy_module(
         #doc
         pub mod #module {
             #[allow(unused_imports)]
-            use yawc_runtime::kernels::fuzzy::{affine, scale_input, AndOp, Implication, MembershipFn, Scaling};
+            use yawc_runtime::kernels::fuzzy::{affine, centroid_points, scale_input, AndOp, Implication, MembershipFn, Scaling, CENTROID_LANES};
             #body
         }
     };
@@ -336,11 +384,26 @@ fn scaling_const(range: [f64; 2], universe: [f64; 2]) -> TokenStream {
     quote!(Scaling { range: #range, universe: #universe })
 }
 
-/// Per input: its `Scaling`, its term constants, and the cell function picking two terms.
+/// Per input: its `Scaling`, its terms and the inner peaks `chain_cell` splits them at.
 struct InputItems {
     items: TokenStream,
     scaling: Ident,
-    cells: Ident,
+    terms: Ident,
+    peaks: Ident,
+    /// The module of an earlier system whose items these are (then `items` is empty).
+    owner: Option<(Ident, String)>,
+}
+
+impl InputItems {
+    /// `(k, [μ_k, μ_(k+1)])` of the physical input `arg`, from inside the system's module.
+    fn cell(&self, arg: &Ident) -> TokenStream {
+        let (scaling, terms, peaks) = (&self.scaling, &self.terms, &self.peaks);
+        let prefix = match &self.owner {
+            Some((module, _)) => quote!(super::#module::),
+            None => TokenStream::new(),
+        };
+        quote!(super::chain_cell(scale_input(#arg, &#prefix #scaling), &#prefix #terms, &#prefix #peaks))
+    }
 }
 
 fn input_items(
@@ -356,60 +419,77 @@ fn input_items(
         " Input `{}`: physical range [{}, {}] mapped onto the universe [{}, {}] and clamped.",
         input.name, input.range[0], input.range[1], input.universe[0], input.universe[1]
     );
-    let mut items = quote! {
-        #[doc = #scaling_doc]
-        pub const #scaling: Scaling = #scaling_value;
-    };
-    let mut term_idents = Vec::new();
-    for term in &input.terms {
-        let ident = names.ident(&format!("{}_{}", input.name, term.name), Case::Screaming);
-        let value = membership_const(&term.membership);
-        let doc = format!(" Term `{}` of input `{}`.", term.name, input.name);
-        items.extend(quote! {
-            #[doc = #doc]
-            pub const #ident: MembershipFn = #value;
-        });
-        term_idents.push(ident);
-    }
-    let cells = names.ident(&format!("{}_terms", input.name), Case::Snake);
-    let n = term_idents.len();
-    // Cell k covers [p_k, p_{k+1}); the chain of `if`s tests the upper boundaries in order.
-    let mut arms = Vec::new();
-    for (cell, boundary) in boundaries.iter().enumerate() {
-        let (t0, t1) = (&term_idents[cell], &term_idents[cell + 1]);
-        let index = Literal::usize_unsuffixed(cell);
-        let boundary = float(*boundary);
-        arms.push(quote! {
-            if x < #boundary {
-                (#index, [#t0.degree(x), #t1.degree(x)])
-            }
-        });
-    }
-    let last = Literal::usize_unsuffixed(n - 2);
-    let (t0, t1) = (&term_idents[n - 2], &term_idents[n - 1]);
-    let last_arm = quote!({ (#last, [#t0.degree(x), #t1.degree(x)]) });
-    let chain_expr = if arms.is_empty() {
-        last_arm
-    } else {
-        quote!(#(#arms else)* #last_arm)
-    };
-    let cells_doc = format!(
-        " The index `k` of the first of the two adjacent terms of `{}` that can be non-zero at \
-         the scaled input `x`, and their memberships `[μ_k(x), μ_(k+1)(x)]`; every other term is \
-         exactly zero there (the terms form a chain split at their peaks).",
+    let terms = names.ident(&format!("{}_terms", input.name), Case::Screaming);
+    let peaks = names.ident(&format!("{}_peaks", input.name), Case::Screaming);
+    let values = input.terms.iter().map(|t| membership_const(&t.membership));
+    let n_terms = Literal::usize_unsuffixed(input.terms.len());
+    let term_names = input
+        .terms
+        .iter()
+        .map(|t| t.name.as_str())
+        .collect::<Vec<_>>()
+        .join(" ");
+    let terms_doc = format!(
+        " The terms of input `{}`, in order: {term_names}. They form a chain split at their \
+         inner peaks (see `chain_cell`).",
         input.name
     );
-    items.extend(quote! {
-        #[doc = #cells_doc]
-        fn #cells(x: f64) -> (usize, [f64; 2]) {
-            #chain_expr
-        }
-    });
+    let peaks_doc = format!(
+        " The inner term peaks of input `{}`: cell `k` is `[p_k, p_(k+1))`, the first extended \
+         to −∞ and the last to +∞.",
+        input.name
+    );
+    let n_peaks = Literal::usize_unsuffixed(boundaries.len());
+    let boundaries = boundaries.iter().map(|&b| float(b));
+    let items = quote! {
+        #[doc = #scaling_doc]
+        pub const #scaling: Scaling = #scaling_value;
+        #[doc = #terms_doc]
+        pub const #terms: [MembershipFn; #n_terms] = [#(#values),*];
+        #[doc = #peaks_doc]
+        pub const #peaks: [f64; #n_peaks] = [#(#boundaries),*];
+    };
     InputItems {
         items,
         scaling,
-        cells,
+        terms,
+        peaks,
+        owner: None,
     }
+}
+
+/// The items of input `k`, or, when an earlier system has emitted an input with the same
+/// range, universe and terms, that system's items (no new items).
+fn shared_input_items(
+    system: &FuzzySystem,
+    module: &Ident,
+    k: usize,
+    boundaries: &[f64],
+    names: &mut Namer,
+    needs: &mut Needs,
+) -> InputItems {
+    let input = &system.inputs[k];
+    let terms: Vec<Membership> = input.terms.iter().map(|t| t.membership).collect();
+    let key = input_key(input.range, input.universe, &terms);
+    if let Some(shared) = needs.inputs.iter().find(|i| i.key == key) {
+        return InputItems {
+            items: TokenStream::new(),
+            scaling: shared.scaling.clone(),
+            terms: shared.terms.clone(),
+            peaks: shared.peaks.clone(),
+            owner: Some((shared.module.clone(), shared.name.clone())),
+        };
+    }
+    let items = input_items(system, k, boundaries, names);
+    needs.inputs.push(SharedInput {
+        key,
+        module: module.clone(),
+        name: input.name.clone(),
+        scaling: items.scaling.clone(),
+        terms: items.terms.clone(),
+        peaks: items.peaks.clone(),
+    });
+    items
 }
 
 /// Output constants for the centroid: each term's index and membership function, its sample
@@ -425,7 +505,6 @@ fn centroid_items(
 ) -> (TokenStream, Vec<Ident>) {
     let output = &system.output;
     let xs = sample_points(output.universe, resolution);
-    let n = xs.len();
     let kernels: Vec<MembershipFn> = output
         .terms
         .iter()
@@ -433,69 +512,72 @@ fn centroid_items(
         .collect();
     let mut items = TokenStream::new();
     let mut idents = Vec::new();
+    // Only the index is code: the centroid reads the memberships from the sample table.
     for (index, term) in output.terms.iter().enumerate() {
         let ident = names.ident(&term.name, Case::Screaming);
-        let function_ident =
-            names.ident(&format!("{}_{}", output.name, term.name), Case::Screaming);
         let index_lit = Literal::usize_unsuffixed(index);
-        let membership = membership_const(&term.membership);
         let doc = format!(
-            " Output term `{}` of `{}` (its index).",
-            term.name, output.name
+            " Output term `{}` of `{}` (its index): {}.",
+            term.name,
+            output.name,
+            describe(&term.membership)
         );
-        let function_doc = format!(" Membership function of output term `{}`.", term.name);
         items.extend(quote! {
             #[doc = #doc]
             const #ident: usize = #index_lit;
-            #[doc = #function_doc]
-            pub const #function_ident: MembershipFn = #membership;
         });
         idents.push(ident);
     }
-    // Per sample: the non-zero terms (in term order). Consecutive samples with the same
-    // non-zero terms form a segment; a segment is padded to `width` terms with zero degrees
-    // (a zero degree shapes to zero and leaves the maximum alone).
-    let per_sample: Vec<Vec<(usize, f64)>> = xs
+    // The samples in blocks of `CENTROID_LANES` consecutive samples, block `b` holding samples
+    // `b·L .. b·L + L` (so that lane `j` of every block is the kernel's lane `j`; the last
+    // block is padded with zero memberships, which add exactly zero). Each block
+    // keeps the output terms that are non-zero at any of its samples, in term order, padded to
+    // `width` terms by repeating the first with zero memberships (a zero membership shapes to
+    // zero and leaves the maximum alone).
+    let per_sample: Vec<Vec<f64>> = xs
         .iter()
-        .map(|&x| {
-            kernels
-                .iter()
-                .enumerate()
-                .map(|(t, k)| (t, k.degree(x)))
-                .filter(|&(_, d)| d != 0.0)
+        .map(|&x| kernels.iter().map(|k| k.degree(x)).collect())
+        .collect();
+    let block_terms: Vec<Vec<usize>> = per_sample
+        .chunks(CENTROID_LANES)
+        .map(|block| {
+            (0..kernels.len())
+                .filter(|&t| block.iter().any(|d| d[t] != 0.0))
                 .collect()
         })
         .collect();
-    let width = per_sample.iter().map(Vec::len).max().unwrap_or(0).max(1);
-    let mut segments: Vec<(usize, usize, Vec<usize>)> = Vec::new();
-    for (i, terms) in per_sample.iter().enumerate() {
-        let mut indices: Vec<usize> = terms.iter().map(|&(t, _)| t).collect();
-        let pad = indices.first().copied().unwrap_or(0);
-        indices.resize(width, pad);
-        match segments.last_mut() {
-            Some((_, end, last)) if *last == indices => *end = i + 1,
-            _ => segments.push((i, i + 1, indices)),
-        }
-    }
-    let rows = per_sample.iter().zip(&xs).map(|(terms, &x)| {
-        let mut degrees: Vec<TokenStream> = terms.iter().map(|&(_, d)| float(d)).collect();
-        degrees.resize_with(width, || float(0.0));
-        let x = float(x);
-        quote!((#x, [#(#degrees),*]))
-    });
-    let segment_rows = segments.iter().map(|(first, end, terms)| {
-        let (first, end) = (
-            Literal::usize_unsuffixed(*first),
-            Literal::usize_unsuffixed(*end),
-        );
-        let terms = terms.iter().map(|&t| &idents[t]);
-        quote!(([#first, #end], [#(#terms),*]))
-    });
-    let (n_lit, width_lit, segments_lit) = (
-        Literal::usize_unsuffixed(n),
+    let width = block_terms.iter().map(Vec::len).max().unwrap_or(0).max(1);
+    let rows = per_sample
+        .chunks(CENTROID_LANES)
+        .zip(&block_terms)
+        .map(|(block_degrees, terms)| {
+            let (pad, non_zero) = (terms.first().copied().unwrap_or(0), terms.len());
+            let mut terms = terms.clone();
+            terms.resize(width, pad);
+            let degrees = terms.iter().enumerate().map(|(j, &t)| {
+                // A padding slot repeats the first term with zero memberships.
+                let mut row: Vec<f64> = if j < non_zero {
+                    block_degrees.iter().map(|d| d[t]).collect()
+                } else {
+                    Vec::new()
+                };
+                row.resize(CENTROID_LANES, 0.0);
+                if row.iter().all(|d| d.to_bits() == 0) {
+                    let lanes = Literal::usize_unsuffixed(CENTROID_LANES);
+                    quote!([0.0; #lanes])
+                } else {
+                    float_array(&row)
+                }
+            });
+            let terms = terms.iter().map(|&t| Literal::usize_unsuffixed(t));
+            quote!(([#(#terms),*], [#(#degrees),*]))
+        });
+    let resolution_lit = Literal::u32_unsuffixed(resolution);
+    let (blocks_lit, width_lit) = (
+        Literal::usize_unsuffixed(block_terms.len()),
         Literal::usize_unsuffixed(width),
-        Literal::usize_unsuffixed(segments.len()),
     );
+    let block_type = quote!(CentroidBlock<#width_lit>);
     let terms: Vec<Membership> = output.terms.iter().map(|t| t.membership).collect();
     let key = samples_key(output.universe, resolution, &terms);
     let shared = match needs.samples.iter().find(|s| s.key == key) {
@@ -505,11 +587,20 @@ fn centroid_items(
                 &format!("{}_{}_samples", system.name, output.name),
                 Case::Screaming,
             );
+            let names = output
+                .terms
+                .iter()
+                .enumerate()
+                .map(|(t, term)| format!("{t} {}", term.name))
+                .collect::<Vec<_>>()
+                .join(", ");
             let doc = format!(
-                " Centroid sample points `x_i = lo + (i + ½)·dx` of the output universe [{}, {}] \
-                 ({resolution} samples, midpoint rule), each with the memberships of the output \
-                 terms that are non-zero there (see each system's `SEGMENTS`). Shared by every \
-                 system with this output partition.",
+                " Centroid samples of the output universe [{}, {}] ({resolution} samples, \
+                 midpoint rule) in blocks of {CENTROID_LANES} consecutive samples (one per lane \
+                 of the kernel's sums, the last block padded with zero memberships): per block \
+                 the output terms non-zero at any of its points ({names}) and those terms' \
+                 memberships at each point `x_i = lo + (i + ½)·dx` (each system's `POINTS`). \
+                 Shared by every system with this output partition.",
                 output.universe[0], output.universe[1]
             );
             needs.samples.push(SharedSamples {
@@ -517,17 +608,18 @@ fn centroid_items(
                 ident: ident.clone(),
                 tokens: quote! {
                     #[doc = #doc]
-                    const #ident: [(f64, [f64; #width_lit]); #n_lit] = [#(#rows),*];
+                    const #ident: [#block_type; #blocks_lit] = [#(#rows),*];
                 },
             });
             ident
         }
     };
     items.extend(quote! {
-        /// The centroid's samples (shared with every system of the same output partition).
-        const SAMPLES: &[(f64, [f64; #width_lit]); #n_lit] = &super::#shared;
-        /// Runs `[first, end)` of consecutive samples with the same non-zero output terms.
-        const SEGMENTS: [([usize; 2], [usize; #width_lit]); #segments_lit] = [#(#segment_rows),*];
+        /// The centroid's sample blocks (shared with every system of the same output partition).
+        const SAMPLES: &[super::#block_type; #blocks_lit] = &super::#shared;
+        /// The centroid's sample points in the same blocks, computed at compile time by the
+        /// kernel's own formula.
+        const POINTS: [[f64; CENTROID_LANES]; #blocks_lit] = centroid_points(OUTPUT.universe, #resolution_lit);
     });
     (items, idents)
 }
@@ -553,8 +645,10 @@ fn centre_items(system: &FuzzySystem, names: &mut Namer) -> (TokenStream, Vec<Id
 }
 
 /// The specialised module body (see the module docs).
+#[allow(clippy::too_many_arguments)]
 fn specialised(
     system: &FuzzySystem,
+    module: &Ident,
     layout: Grid,
     chains: &[Vec<f64>],
     args: &[Ident],
@@ -563,7 +657,7 @@ fn specialised(
     needs: &mut Needs,
 ) -> Result<TokenStream, Error> {
     let inputs: Vec<InputItems> = (0..system.inputs.len())
-        .map(|k| input_items(system, k, &chains[k], names))
+        .map(|k| shared_input_items(system, module, k, &chains[k], names, needs))
         .collect();
     let output = &system.output;
     let output_scaling = scaling_const(output.range, output.universe);
@@ -665,9 +759,9 @@ fn specialised(
         .collect();
     for (k, input) in inputs.iter().enumerate() {
         let (index, degrees) = &cell_locals[k];
-        let (arg, scaling, cells) = (&args[k], &input.scaling, &input.cells);
+        let cell = input.cell(&args[k]);
         body.extend(quote! {
-            let (#index, #degrees) = #cells(scale_input(#arg, &#scaling));
+            let (#index, #degrees) = #cell;
         });
     }
     // The fired rules, in rule order (row-major in the table), with their strengths.
@@ -702,8 +796,24 @@ fn specialised(
         }
     }
     let universe_range = quote!(OUTPUT.universe, OUTPUT.range);
-    match centroid {
-        Some(_) => {
+    match (centroid, layout) {
+        (Some(_), Grid::Table { rows }) => {
+            // A rule's strength folds the inputs in input order: AND(μ_input0, μ_input1).
+            let columns = 1 - rows;
+            let ((kr, mr), (kc, mc)) = (&cell_locals[rows], &cell_locals[columns]);
+            let and = if rows == 0 {
+                quote!(|row, column| AND.apply(row, column))
+            } else {
+                quote!(|row, column| AND.apply(column, row))
+            };
+            let n_terms = Literal::usize_unsuffixed(output.terms.len());
+            body.extend(quote! {
+                let activation: [f64; #n_terms] = super::fire(&RULES, (#kr, #mr), (#kc, #mc), #and);
+                let crisp = super::centroid(SAMPLES, &POINTS, &activation, IMPLICATION, OUTPUT.universe);
+                affine(crisp, #universe_range)
+            });
+        }
+        (Some(_), Grid::Line) => {
             let n_terms = Literal::usize_unsuffixed(output.terms.len());
             let mut activations = TokenStream::new();
             for (strength, lookup) in &fired {
@@ -716,11 +826,11 @@ fn specialised(
             body.extend(quote! {
                 let mut activation = [0.0; #n_terms];
                 #activations
-                let crisp = super::centroid(SAMPLES, &SEGMENTS, &activation, IMPLICATION, OUTPUT.universe);
+                let crisp = super::centroid(SAMPLES, &POINTS, &activation, IMPLICATION, OUTPUT.universe);
                 affine(crisp, #universe_range)
             });
         }
-        None => {
+        (None, _) => {
             let mut sums = TokenStream::new();
             for (strength, lookup) in &fired {
                 sums.extend(quote! {
@@ -744,11 +854,20 @@ fn specialised(
             });
         }
     }
-    let infer_doc = format!(
+    let mut infer_doc = format!(
         " Evaluates `{}` on physical inputs; NaN if any input is NaN (the caller's fallback \
          catches it). Only the terms and rules that can be non-zero are evaluated.",
         system.name
     );
+    for (input, items) in system.inputs.iter().zip(&inputs) {
+        if let Some((owner, name)) = &items.owner {
+            infer_doc.push_str(&format!(
+                " Input `{}` has the range, universe and terms of input `{name}` of `{owner}` \
+                 and uses its scaling, terms and peaks.",
+                input.name
+            ));
+        }
+    }
     Ok(quote! {
         #items
         #[doc = #infer_doc]
@@ -841,9 +960,35 @@ fn general(system: &FuzzySystem, args: &[Ident], names: &mut Namer) -> Result<To
     })
 }
 
+/// The crate-root cell function shared by every specialised system's inputs (see [`chain`]).
+pub fn chain_support() -> TokenStream {
+    quote! {
+        /// The index `k` of the first of the two adjacent terms of a chain partition that can be
+        /// non-zero at the scaled input `x`, and their memberships `[μ_k(x), μ_(k+1)(x)]`:
+        /// cell `k` is `[p_k, p_(k+1))` of the inner peaks (the first extended to −∞, the last
+        /// to +∞), and every other term is exactly zero there.
+        fn chain_cell<const N: usize, const M: usize>(
+            x: f64,
+            terms: &[yawc_runtime::kernels::fuzzy::MembershipFn; N],
+            peaks: &[f64; M],
+        ) -> (usize, [f64; 2]) {
+            let k = peaks.iter().position(|p| x < *p).unwrap_or(M);
+            let degree = |j: usize| terms.get(j).map_or(0.0, |t| t.degree(x));
+            (k, [degree(k), degree(k + 1)])
+        }
+    }
+}
+
 /// The crate-root items shared by every specialised centroid system.
 pub fn centroid_support() -> TokenStream {
     quote! {
+        use yawc_runtime::kernels::fuzzy::{combine_lanes, Implication, CENTROID_LANES};
+
+        /// One block of `CENTROID_LANES` consecutive centroid samples (the kernel's lanes): the
+        /// `K` output terms non-zero at any of them, and those terms' memberships at each
+        /// sample point.
+        type CentroidBlock<const K: usize> = ([usize; K], [[f64; CENTROID_LANES]; K]);
+
         /// Aggregation into a term's activation: the largest strength of its fired rules.
         fn activate<const T: usize>(activation: &mut [f64; T], term: usize, strength: f64) {
             if let Some(slot) = activation.get_mut(term) {
@@ -851,41 +996,61 @@ pub fn centroid_support() -> TokenStream {
             }
         }
 
+        /// The activation of every output term from the (at most four) fired rules of a
+        /// two-input rule table: the rule in cell `(k_row + r, k_column + c)` fires with
+        /// `and(μ_row[r], μ_column[c])`, aggregated by max per consequent term.
+        fn fire<const R: usize, const C: usize, const T: usize>(
+            rules: &[[usize; C]; R],
+            (k_row, mu_row): (usize, [f64; 2]),
+            (k_column, mu_column): (usize, [f64; 2]),
+            and: impl Fn(f64, f64) -> f64,
+        ) -> [f64; T] {
+            let mut activation = [0.0; T];
+            for (r, row) in mu_row.iter().enumerate() {
+                for (c, column) in mu_column.iter().enumerate() {
+                    if let Some(&term) = rules.get(k_row + r).and_then(|cells| cells.get(k_column + c)) {
+                        activate(&mut activation, term, and(*row, *column));
+                    }
+                }
+            }
+            activation
+        }
+
         /// Midpoint-rule centroid (fuzzylite's) of the aggregated output set, over the sample
-        /// segments where an activated term is non-zero; the centre of the universe when
-        /// nothing fired. Equal bit for bit to the runtime kernel's centroid over every term and
-        /// every sample (see the `fuzzy` emitter's docs). Inlined into each system so that its
-        /// implication is a constant.
+        /// blocks where an activated term is non-zero, summed lane by lane in the kernel's
+        /// order (`CENTROID_LANES`); the centre of the universe when nothing fired. Equal bit
+        /// for bit to the runtime kernel's centroid over every term and every sample (see the
+        /// `fuzzy` emitter's docs). Inlined into each system so that its implication is a
+        /// constant.
         #[inline(always)]
-        fn centroid<const N: usize, const K: usize, const S: usize, const T: usize>(
-            samples: &[(f64, [f64; K]); N],
-            segments: &[([usize; 2], [usize; K]); S],
+        fn centroid<const B: usize, const K: usize, const T: usize>(
+            blocks: &[CentroidBlock<K>; B],
+            points: &[[f64; CENTROID_LANES]; B],
             activation: &[f64; T],
-            implication: yawc_runtime::kernels::fuzzy::Implication,
+            implication: Implication,
             universe: [f64; 2],
         ) -> f64 {
-            let mut moment = 0.0;
-            let mut area = 0.0;
-            for (range, terms) in segments {
+            let mut moment = [0.0; CENTROID_LANES];
+            let mut area = [0.0; CENTROID_LANES];
+            for ((terms, degrees), xs) in blocks.iter().zip(points) {
                 let strengths = terms.map(|t| activation.get(t).copied().unwrap_or(0.0));
                 if !strengths.iter().any(|s| *s > 0.0) {
                     continue;
                 }
-                let Some(run) = samples.get(range[0]..range[1]) else {
-                    continue;
-                };
-                for (x, degrees) in run {
-                    let mut membership = 0.0;
-                    for (strength, degree) in strengths.iter().zip(degrees) {
-                        if *strength > 0.0 {
-                            let shaped = implication.apply(*strength, *degree);
-                            membership = if membership > shaped { membership } else { shaped };
-                        }
+                // A term that did not fire has strength 0 and shapes to 0 everywhere.
+                let mut membership = [0.0; CENTROID_LANES];
+                for (strength, row) in strengths.iter().zip(degrees) {
+                    for (m, degree) in membership.iter_mut().zip(row) {
+                        let shaped = implication.apply(*strength, *degree);
+                        *m = if *m > shaped { *m } else { shaped };
                     }
-                    moment += x * membership;
-                    area += membership;
+                }
+                for (((moment, area), x), m) in moment.iter_mut().zip(&mut area).zip(xs).zip(membership) {
+                    *moment += x * m;
+                    *area += m;
                 }
             }
+            let (moment, area) = (combine_lanes(&moment), combine_lanes(&area));
             if area > 0.0 {
                 moment / area
             } else {
