@@ -336,7 +336,7 @@ impl Held {
 }
 
 /// Parameters with the tyre's peak arguments solved: what the equations are evaluated with.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Plant {
     params: PlantParams,
     tyre: Tyre,

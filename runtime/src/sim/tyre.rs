@@ -157,69 +157,116 @@ const TABLE_INTERVALS: usize = 1024;
 /// Table intervals per unit of normalised slip (the table spans 0 ≤ s ≤ 8).
 const TABLE_DENSITY: f64 = 128.0;
 
-/// The pure-slip shape `G(s) = sin(C atan(φ s − E (φ s − atan(φ s))))` of one direction
-/// (the force over its peak D, at normalised slip s), tabulated with its exact derivative on
-/// `0 ≤ s ≤ 8` in steps of 1/128 and interpolated by cubic Hermite polynomials. The
-/// interpolation error is of order `h⁴ max|G⁗| / 384`, below 1e-8 of the peak (checked against
-/// the closed form in the tests); beyond s = 8 the closed form is used. The table turns the four
-/// arctangents and two sines per wheel and integration stage into two table reads, which is what lets
-/// the simulator run far above real time.
-#[derive(Clone, Copy, PartialEq)]
-struct ShapeTable {
+/// One pure-slip shape `G(s) = sin(C atan(φ s − E (φ s − atan(φ s))))` (the force over its
+/// peak D, at normalised slip s): `C`, `E` and the peak argument φ.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Shape {
     shape: f64,
     curvature: f64,
     peak_argument: f64,
-    /// (G, dG/ds) at s = i / 128.
-    knots: [[f64; 2]; TABLE_INTERVALS + 1],
 }
 
-impl core::fmt::Debug for ShapeTable {
+impl Shape {
+    fn exact(&self, s: f64) -> f64 {
+        exact_shape(self.shape, self.curvature, self.peak_argument, s)
+    }
+
+    fn slope(&self, s: f64) -> f64 {
+        exact_shape_slope(self.shape, self.curvature, self.peak_argument, s)
+    }
+}
+
+/// One table interval: the cubic `c₀ + c₁ t + c₂ t² + c₃ t³` in `t = 128 s − i` of the
+/// longitudinal shape, then of the lateral one; 64 bytes, one cache line, so that both
+/// directions of a tyre are read with one access.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(align(64))]
+struct Interval([f64; 8]);
+
+/// The longitudinal and lateral shapes, tabulated together on `0 ≤ s ≤ 8` in steps of 1/128:
+/// each interval holds the cubic Hermite interpolant of `G` through the exact values and slopes
+/// at its two ends, in power form. The interpolation error is of order `h⁴ max|G⁗| / 384`, below
+/// 1e-8 of the peak (checked against the closed form in the tests); beyond s = 8 the closed form
+/// is used. The table turns the four arctangents and two sines per wheel and integration stage
+/// into one table read, which is what lets the simulator run far above real time. Building it
+/// costs ~4000 closed-form evaluations, so tables are kept per shape pair for the process
+/// ([`ShapeTables::shared`]).
+#[derive(Clone, PartialEq)]
+struct ShapeTables {
+    x: Shape,
+    y: Shape,
+    intervals: [Interval; TABLE_INTERVALS],
+}
+
+impl core::fmt::Debug for ShapeTables {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        f.debug_struct("ShapeTable")
-            .field("shape", &self.shape)
-            .field("curvature", &self.curvature)
-            .field("peak_argument", &self.peak_argument)
+        f.debug_struct("ShapeTables")
+            .field("x", &self.x)
+            .field("y", &self.y)
             .finish_non_exhaustive()
     }
 }
 
-impl ShapeTable {
-    fn new(shape: f64, curvature: f64, peak_argument: f64) -> Self {
-        let mut table = ShapeTable {
-            shape,
-            curvature,
-            peak_argument,
-            knots: [[0.0; 2]; TABLE_INTERVALS + 1],
-        };
-        for (i, knot) in table.knots.iter_mut().enumerate() {
+impl ShapeTables {
+    fn new(x: Shape, y: Shape) -> Self {
+        let h = 1.0 / TABLE_DENSITY;
+        let knot = |shape: &Shape, i: usize| {
             let s = i as f64 / TABLE_DENSITY;
-            *knot = [
-                exact_shape(shape, curvature, peak_argument, s),
-                exact_shape_slope(shape, curvature, peak_argument, s),
-            ];
+            (shape.exact(s), h * shape.slope(s))
+        };
+        let mut intervals = [Interval::default(); TABLE_INTERVALS];
+        let (mut x0, mut y0) = (knot(&x, 0), knot(&y, 0));
+        for (i, interval) in intervals.iter_mut().enumerate() {
+            let (x1, y1) = (knot(&x, i + 1), knot(&y, i + 1));
+            // Hermite in power form: p(t) = v₀ + m₀ t + (3Δ − 2m₀ − m₁) t² + (m₀ + m₁ − 2Δ) t³,
+            // with Δ = v₁ − v₀ and the slopes m scaled to the unit interval.
+            let cubic = |(v0, m0): (f64, f64), (v1, m1): (f64, f64)| {
+                let delta = v1 - v0;
+                [v0, m0, 3.0 * delta - 2.0 * m0 - m1, m0 + m1 - 2.0 * delta]
+            };
+            let [a0, a1, a2, a3] = cubic(x0, x1);
+            let [b0, b1, b2, b3] = cubic(y0, y1);
+            *interval = Interval([a0, a1, a2, a3, b0, b1, b2, b3]);
+            (x0, y0) = (x1, y1);
         }
-        table
+        ShapeTables { x, y, intervals }
     }
 
-    /// G(s) for s ≥ 0.
+    /// The tables for `x` and `y`, built once per process for each pair of shapes.
+    fn shared(x: Shape, y: Shape) -> std::sync::Arc<ShapeTables> {
+        use std::sync::{Arc, Mutex};
+        static BUILT: Mutex<Vec<Arc<ShapeTables>>> = Mutex::new(Vec::new());
+        let mut built = BUILT
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some(tables) = built.iter().find(|t| t.x == x && t.y == y) {
+            return Arc::clone(tables);
+        }
+        let tables = Arc::new(ShapeTables::new(x, y));
+        // A handful of tyre sets per process is the norm; keep the most recent few.
+        if built.len() >= 8 {
+            built.remove(0);
+        }
+        built.push(Arc::clone(&tables));
+        tables
+    }
+
+    /// `(G_x(s), G_y(s))` for s ≥ 0.
     #[inline(always)]
-    fn value(&self, s: f64) -> f64 {
+    fn values(&self, s: f64) -> (f64, f64) {
         let u = s * TABLE_DENSITY;
         if u.is_nan() || u >= TABLE_INTERVALS as f64 {
-            return exact_shape(self.shape, self.curvature, self.peak_argument, s);
+            return (self.x.exact(s), self.y.exact(s));
         }
         let i = u as usize;
         let t = u - i as f64;
-        let [v0, m0] = self.knots[i];
-        let [v1, m1] = self.knots[i + 1];
-        let h = 1.0 / TABLE_DENSITY;
-        let one_minus = 1.0 - t;
-        let t2 = t * t;
-        let h00 = (1.0 + 2.0 * t) * one_minus * one_minus;
-        let h10 = t * one_minus * one_minus;
-        let h01 = t2 * (3.0 - 2.0 * t);
-        let h11 = t2 * (t - 1.0);
-        h00 * v0 + h10 * h * m0 + h01 * v1 + h11 * h * m1
+        let Some(Interval(c)) = self.intervals.get(i) else {
+            return (self.x.exact(s), self.y.exact(s));
+        };
+        (
+            c[0] + t * (c[1] + t * (c[2] + t * c[3])),
+            c[4] + t * (c[5] + t * (c[6] + t * c[7])),
+        )
     }
 }
 
@@ -240,13 +287,12 @@ fn exact_shape_slope(shape: f64, curvature: f64, peak_argument: f64, s: f64) -> 
 
 /// A Magic Formula tyre with its peak arguments solved and its shapes tabulated once;
 /// evaluating it never allocates.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Tyre {
     coefficients: MagicFormula,
     peak_argument_x: f64,
     peak_argument_y: f64,
-    shape_x: ShapeTable,
-    shape_y: ShapeTable,
+    shapes: std::sync::Arc<ShapeTables>,
 }
 
 impl Tyre {
@@ -259,8 +305,18 @@ impl Tyre {
             coefficients,
             peak_argument_x,
             peak_argument_y,
-            shape_x: ShapeTable::new(c.pcx1, c.pex1, peak_argument_x),
-            shape_y: ShapeTable::new(c.pcy1, c.pey1, peak_argument_y),
+            shapes: ShapeTables::shared(
+                Shape {
+                    shape: c.pcx1,
+                    curvature: c.pex1,
+                    peak_argument: peak_argument_x,
+                },
+                Shape {
+                    shape: c.pcy1,
+                    curvature: c.pey1,
+                    peak_argument: peak_argument_y,
+                },
+            ),
         }
     }
 
@@ -325,9 +381,10 @@ impl Tyre {
             };
         }
         let inverse = 1.0 / s;
+        let (gx, gy) = self.shapes.values(s);
         TyreForce {
-            fx: point.dx * self.shape_x.value(s) * sx * inverse,
-            fy: -point.dy * self.shape_y.value(s) * sy * inverse,
+            fx: point.dx * gx * sx * inverse,
+            fy: -point.dy * gy * sy * inverse,
         }
     }
 
