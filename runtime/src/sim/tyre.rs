@@ -293,6 +293,22 @@ pub struct Tyre {
     peak_argument_x: f64,
     peak_argument_y: f64,
     shapes: std::sync::Arc<ShapeTables>,
+    factors: Factors,
+}
+
+/// Constants of [`Tyre::operating_point`] that depend only on the coefficients.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Factors {
+    /// 1 / F_z0.
+    inverse_nominal_load: f64,
+    /// 1 / (p_Ky2 F_z0).
+    inverse_cornering_load: f64,
+    /// 2 |p_Ky1| F_z0: K_y = this · z / (1 + z²), z = F_z / (p_Ky2 F_z0).
+    cornering_scale: f64,
+    /// 1 / (C_x φ_x): slip ratio to normalised slip is K_x / D_x times this.
+    x_normalisation: f64,
+    /// 1 / (C_y φ_y).
+    y_normalisation: f64,
 }
 
 impl Tyre {
@@ -317,6 +333,13 @@ impl Tyre {
                     peak_argument: peak_argument_y,
                 },
             ),
+            factors: Factors {
+                inverse_nominal_load: 1.0 / c.nominal_load,
+                inverse_cornering_load: 1.0 / (c.pky2 * c.nominal_load),
+                cornering_scale: 2.0 * c.pky1.abs() * c.nominal_load,
+                x_normalisation: 1.0 / (c.pcx1 * peak_argument_x),
+                y_normalisation: 1.0 / (c.pcy1 * peak_argument_y),
+            },
         }
     }
 
@@ -340,21 +363,28 @@ impl Tyre {
     /// The load- and μ-dependent factors at load `fz` (N) and adhesion `mu`: computed once per
     /// integration step, since loads and μ are held over it.
     pub fn operating_point(&self, fz: f64, mu: f64) -> OperatingPoint {
+        // The formulas of [`MagicFormula::peak_longitudinal`], `peak_lateral`,
+        // `slip_stiffness` and `cornering_stiffness`, with their constant divisors folded into
+        // the factors of [`Tyre::new`]: three divisions per wheel instead of eight.
         let c = &self.coefficients;
-        let dx = c.peak_longitudinal(fz, mu);
-        let dy = c.peak_lateral(fz, mu);
+        let k = &self.factors;
+        let fz = fz.max(0.0);
+        let dfz = fz * k.inverse_nominal_load - 1.0;
+        let dx = (mu * (c.pdx1 + c.pdx2 * dfz) * fz).max(0.0);
+        let dy = (mu * (c.pdy1 + c.pdy2 * dfz) * fz).max(0.0);
         if dx <= 0.0 || dy <= 0.0 {
             return OperatingPoint::default();
         }
-        let kx = c.slip_stiffness(fz);
-        let ky = c.cornering_stiffness(fz);
+        let kx = c.pkx1 * fz;
+        let z = fz * k.inverse_cornering_load;
+        let ky = k.cornering_scale * z / (1.0 + z * z);
         OperatingPoint {
             dx,
             dy,
             kx,
             ky,
-            x_scale: kx / (c.pcx1 * dx) / self.peak_argument_x,
-            y_scale: ky / (c.pcy1 * dy) / self.peak_argument_y,
+            x_scale: kx * k.x_normalisation / dx,
+            y_scale: ky * k.y_normalisation / dy,
         }
     }
 
@@ -440,6 +470,23 @@ impl Default for Tyre {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn operating_point_agrees_with_the_coefficient_formulas() {
+        let tyre = Tyre::default();
+        let c = tyre.coefficients();
+        for fz in [500.0, 2768.0, 4153.0, 7000.0] {
+            for mu in [0.1, 0.2, 0.75, 1.0] {
+                let p = tyre.operating_point(fz, mu);
+                let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
+                assert!(close(p.dx, c.peak_longitudinal(fz, mu)), "{fz} {mu}");
+                assert!(close(p.dy, c.peak_lateral(fz, mu)), "{fz} {mu}");
+                assert!(close(p.ky, c.cornering_stiffness(fz)), "{fz}");
+                let x_scale = p.kx / (c.pcx1 * p.dx) / tyre.peak_argument_x;
+                assert!(close(p.x_scale, x_scale), "{fz} {mu}");
+            }
+        }
+    }
 
     #[test]
     fn cornering_stiffness_at_static_loads() {
