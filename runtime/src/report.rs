@@ -858,13 +858,18 @@ fn write_explanations<'r>(
                         o.peak_demand, a.peak_demand
                     );
                 }
-                let _ = write!(
-                    md,
-                    "Adaptive's K averaged {:.3} over the graded course (from {:.3} to {:.3}): \
-                     Table 1 puts K off 1 at zero stability index on every μ row but Z, so \
-                     adaptive tracks γ_des / K rather than γ_des.",
-                    a.k_mean, a.k_min, a.k_max
-                );
+                if a.k_min < 1.0 || a.k_max > 1.0 {
+                    let _ = write!(
+                        md,
+                        "Adaptive's K averaged {:.3} over the graded course (from {:.3} to \
+                         {:.3}), so it tracks γ_des / K rather than γ_des: K is off 1 even \
+                         where the stability index is near zero, unless μ sits on the \
+                         correction table's middle row.",
+                        a.k_mean, a.k_min, a.k_max
+                    );
+                } else {
+                    let _ = write!(md, "Adaptive's K stayed at 1 over the graded course.");
+                }
                 if let Some(v) = variant("no_correction") {
                     let _ = write!(
                         md,

@@ -3,10 +3,10 @@
 //! The plant is integrated with Heun's second-order method at the control period because it
 //! needs two evaluations of the tyre forces per step instead of RK4's four. These tests are the
 //! justification: on whole manoeuvres, including the spin-prone joint road and the hard
-//! regenerative braking on split μ, the trajectories and the metrics agree with a reference
-//! that is far more accurate (RK4, ten substeps per period, local error ~10⁻¹⁵ of the
-//! 1 ms Heun step's) to well inside the tolerances of the validation tests and far below the
-//! differences between strategies that the report compares.
+//! regenerative braking on split μ, the trajectories and the metrics agree with a far more
+//! accurate reference (fourth order at a tenth of the step) to well inside the tolerances of
+//! the validation tests and far below the differences between strategies that the report
+//! compares.
 
 mod sim_support;
 

@@ -116,13 +116,16 @@ pub struct Simulation<'a> {
     metrics: MetricsAccumulator,
     finished: bool,
     reached_end: bool,
-    /// Values the period before already computed and the next one needs again, kept so that
-    /// each is computed once: `(δ_f, sin δ_f, cos δ_f)` of the driver's steer, β of the
-    /// present state, and `(μ, β_lim)` of the grading's eq 5 limit.
+    // Values the period before already computed and the next one needs again, kept so that
+    // each is computed once; the trigonometric ones carry the angle they belong to and are
+    // used only while it is unchanged.
+    /// `(δ_f, sin δ_f, cos δ_f)` of the driver's steer, from the last integration step.
     steer_trig: (f64, f64, f64),
-    beta: f64,
     /// `(ψ, sin ψ, cos ψ)` of the present state, from the last integration step.
     heading_trig: (f64, f64, f64),
+    /// β of the present state.
+    beta: f64,
+    /// `(μ, β_lim)` of the grading's eq 5 sideslip limit.
     sideslip_limit: (f64, f64),
 }
 
@@ -295,7 +298,6 @@ impl<'a> Simulation<'a> {
             self.time,
             dt,
         );
-        self.steer_trig = (delta_f, libm::sin(delta_f), libm::cos(delta_f));
         let input = PlantInput {
             delta_f,
             torque: self.motors.torque,
@@ -306,14 +308,15 @@ impl<'a> Simulation<'a> {
         let h = dt / f64::from(substeps);
         let start = self.state;
         let integrator = self.scenario.integrator;
-        let (mut state, _, outputs, next_heading) = self
+        let (mut state, _, outputs, trig) = self
             .plant
             .integrate_oriented(integrator, &start, &input, h, heading);
+        self.steer_trig = (delta_f, trig.steer.0, trig.steer.1);
         for _ in 1..substeps {
             state = self.plant.integrate(integrator, &state, &input, h).0;
         }
         self.heading_trig = if substeps == 1 {
-            (state.heading, next_heading.0, next_heading.1)
+            (state.heading, trig.next_heading.0, trig.next_heading.1)
         } else {
             (f64::NAN, 0.0, 1.0)
         };

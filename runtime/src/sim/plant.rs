@@ -34,8 +34,8 @@
 //! step where classic RK4 ([`Integrator::Rk4`]) needs four. The choice is measured, not
 //! assumed: on every DLC scenario and on split-μ braking, Heun at 1 ms stays within 5 µm of
 //! position, 2 µrad/s of yaw rate and 0.2 µrad of sideslip of RK4 at 0.1 ms, and the metrics agree
-//! to 10⁻³ (`tests/sim_integrator.rs`): the body modes (≈ 1–3 Hz) are sampled ~300 times per
-//! period, so the O(h²) error is far below the plant's modelling error. Nothing depends on wall
+//! to 10⁻³ (`tests/sim_integrator.rs`): the body modes (≈ 1–3 Hz) get 300 or more steps per
+//! oscillation, so the O(h²) error is far below the plant's modelling error. Nothing depends on wall
 //! time, the iteration order is fixed and only `f64` arithmetic and `libm` functions are used,
 //! so the same inputs give bit-identical trajectories.
 
@@ -335,6 +335,16 @@ impl Held {
     }
 }
 
+/// Sines and cosines one integration step computed, for the caller to reuse.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct StepTrig {
+    /// `(sin ψ, cos ψ)` of the new state's heading, from the angle-addition series the stages
+    /// use (exact to 1e-17).
+    pub next_heading: (f64, f64),
+    /// `(sin δ_f, cos δ_f)` of the steer angle held over the step.
+    pub steer: (f64, f64),
+}
+
 /// Parameters with the tyre's peak arguments solved: what the equations are evaluated with.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plant {
@@ -535,8 +545,8 @@ impl Plant {
     }
 
     /// [`Plant::integrate`] when the caller already has `(sin ψ, cos ψ)` of the state's heading;
-    /// also returns those of the new state's heading, from the same angle-addition series the
-    /// stages use (exact to 1e-17), so that a caller stepping on needs no sine or cosine.
+    /// also returns the sines and cosines the step computed that the caller's next period needs
+    /// again, so that it computes none of them twice.
     pub(crate) fn integrate_oriented(
         &self,
         integrator: Integrator,
@@ -544,11 +554,14 @@ impl Plant {
         input: &PlantInput,
         h: f64,
         heading: (f64, f64),
-    ) -> (PlantState, PlantRate, WheelOutputs, (f64, f64)) {
+    ) -> (PlantState, PlantRate, WheelOutputs, StepTrig) {
         let held = self.held_oriented(state, input, heading);
         let (next, rate, outputs) = self.step_held(integrator, state, input, h, &held);
-        let next_heading = held.heading_sin_cos(next.heading);
-        (next, rate, outputs, next_heading)
+        let trig = StepTrig {
+            next_heading: held.heading_sin_cos(next.heading),
+            steer: (held.sin_delta, held.cos_delta),
+        };
+        (next, rate, outputs, trig)
     }
 
     fn step_held(

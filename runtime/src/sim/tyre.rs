@@ -481,9 +481,12 @@ mod tests {
                 let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
                 assert!(close(p.dx, c.peak_longitudinal(fz, mu)), "{fz} {mu}");
                 assert!(close(p.dy, c.peak_lateral(fz, mu)), "{fz} {mu}");
+                assert!(close(p.kx, c.slip_stiffness(fz)), "{fz}");
                 assert!(close(p.ky, c.cornering_stiffness(fz)), "{fz}");
                 let x_scale = p.kx / (c.pcx1 * p.dx) / tyre.peak_argument_x;
+                let y_scale = p.ky / (c.pcy1 * p.dy) / tyre.peak_argument_y;
                 assert!(close(p.x_scale, x_scale), "{fz} {mu}");
+                assert!(close(p.y_scale, y_scale), "{fz} {mu}");
             }
         }
     }
