@@ -232,3 +232,17 @@ fn ill_formed_problems_are_refused_not_solved() {
     let solution = solve_active_set(&problem, &mut state, 10);
     assert!(!solution.converged && within_bounds(&problem, &solution.torque));
 }
+
+#[test]
+fn overflowing_weights_are_refused_not_solved() {
+    // Finite and positive, so well formed, but Γ⁻¹ (and √ξ W_v B Γ⁻¹) overflow f64.
+    for cost in [1e-310, 1e-200] {
+        let mut problem = saturated([1.0, 1.0]);
+        problem.cost[2] = cost;
+        assert!(problem.is_well_formed());
+        let mut state = ActiveSetState::new();
+        let solution = solve_active_set(&problem, &mut state, 10);
+        assert!(!solution.converged, "cost {cost}: {solution:?}");
+        assert!(within_bounds(&problem, &solution.torque));
+    }
+}

@@ -31,8 +31,9 @@
 //! [`solve_active_set`] follows Härkegård's `wls_alloc` (QCAT, "Efficient active set algorithms
 //! for solving constrained least squares problems in aircraft control allocation", 2002) on the
 //! stacked form of eq 17, `min ‖A u − c‖²` with `A = [√ξ W_v B; Γ]`, `c = [√ξ W_v v; 0]`. Each
-//! iteration solves the equality-constrained least-squares step for the free torques by
-//! Householder QR (6 × ≤4, no normal equations), then either walks to the first bound it hits
+//! iteration solves the least-squares problem of the free torques (the others held at their
+//! bounds) in its range-space form, one well-conditioned 2 × 2 system however many torques are
+//! free (see `RangeForm`; no normal equations), then either walks to the first bound it hits
 //! (which becomes active) or, if the full step is feasible, checks the Lagrange multipliers of
 //! the active bounds and frees the most negative. It starts from the previous solution and
 //! active set ([`ActiveSetState`]) and stops after `max_iterations`; every iterate is within the
@@ -410,8 +411,9 @@ pub struct Solution {
 
 /// Härkegård's active-set WLS solve of `problem`, warm-started from `state` and updating it.
 ///
-/// The problem must be [`Problem::is_well_formed`]; otherwise the torques are the warm start
-/// clamped to the bounds (finite if the bounds are) and `converged` is false. Never panics,
+/// The problem must be [`Problem::is_well_formed`], with numbers whose range-space form
+/// (`RangeForm`) does not overflow `f64`; otherwise the torques are the warm start clamped to
+/// the bounds (finite if the bounds are) and `converged` is false. Never panics,
 /// never allocates; at most `max_iterations` least-squares steps.
 pub fn solve_active_set(
     problem: &Problem,
@@ -438,7 +440,12 @@ pub fn solve_active_set(
             _ => active[i] = Active::Free,
         }
     }
-    if !problem.is_well_formed() {
+    let range_form = if problem.is_well_formed() {
+        RangeForm::new(problem)
+    } else {
+        None
+    };
+    let Some(scaled) = range_form else {
         state.torque = u;
         state.active = [Active::Free; WHEELS];
         return Solution {
@@ -446,37 +453,29 @@ pub fn solve_active_set(
             iterations: 0,
             converged: false,
         };
-    }
-    let (a, c) = problem.stacked();
+    };
     let mut iterations = 0;
     let mut converged = false;
     while iterations < max_iterations {
         iterations += 1;
-        let d = stacked_residual(&a, &c, &u);
         let free = [
             active[0] == Active::Free,
             active[1] == Active::Free,
             active[2] == Active::Free,
             active[3] == Active::Free,
         ];
-        let step = least_squares(&a, &free, &d);
+        let target = scaled.free_minimiser(&free, &u);
         let mut feasible = true;
         for i in 0..WHEELS {
-            if free[i] {
-                let target = u[i] + step[i];
-                if target < lower[i] || target > upper[i] {
-                    feasible = false;
-                }
+            if free[i] && (target[i] < lower[i] || target[i] > upper[i]) {
+                feasible = false;
             }
         }
         if feasible {
-            for i in 0..WHEELS {
-                if free[i] {
-                    u[i] += step[i];
-                }
-            }
-            // Lagrange multipliers of the active bounds: λᵢ = sᵢ (Aᵀ d)ᵢ, sᵢ = +1 upper, −1 lower.
-            let d = stacked_residual(&a, &c, &u);
+            u = target;
+            // Lagrange multipliers of the active bounds: λᵢ = sᵢ (Aᵀ(c − A u))ᵢ, sᵢ = +1 upper,
+            // −1 lower, with the stacked A and c of eq 17.
+            let residual = scaled.demand_residual(&u);
             let mut most_negative = 0.0;
             let mut release = WHEELS;
             for i in 0..WHEELS {
@@ -488,12 +487,14 @@ pub fn solve_active_set(
                 if lower[i] == upper[i] {
                     continue;
                 }
-                let mut gradient = 0.0;
-                let mut scale = 0.0;
-                for (row, &residual) in a.iter().zip(d.iter()) {
-                    gradient += row[i] * residual;
-                    scale += libm::fabs(row[i] * residual);
-                }
+                let demand_part = [
+                    scaled.weighted[0][i] * residual[0],
+                    scaled.weighted[1][i] * residual[1],
+                ];
+                let cost_part = scaled.gamma_squared[i] * u[i];
+                let gradient = demand_part[0] + demand_part[1] - cost_part;
+                let scale =
+                    libm::fabs(demand_part[0]) + libm::fabs(demand_part[1]) + libm::fabs(cost_part);
                 let lambda = sign * gradient;
                 if lambda < -MULTIPLIER_TOLERANCE * scale && lambda < most_negative {
                     most_negative = lambda;
@@ -506,14 +507,16 @@ pub fn solve_active_set(
             }
             active[release] = Active::Free;
         } else {
-            // Walk to the first bound the step crosses.
+            // Walk from u towards the free minimiser, to the first bound the step crosses.
             let mut fraction = 1.0;
             let mut blocking = WHEELS;
             let mut blocking_bound = Active::Free;
+            let mut step = [0.0; WHEELS];
             for i in 0..WHEELS {
                 if !free[i] {
                     continue;
                 }
+                step[i] = target[i] - u[i];
                 let (distance, bound) = if step[i] < 0.0 {
                     ((lower[i] - u[i]) / step[i], Active::Lower)
                 } else if step[i] > 0.0 {
@@ -554,106 +557,117 @@ pub fn solve_active_set(
 /// Relative tolerance below zero a multiplier may have and still count as non-negative.
 const MULTIPLIER_TOLERANCE: f64 = 1e-12;
 
-/// `c − A u`.
-fn stacked_residual(a: &[[f64; WHEELS]; 6], c: &[f64; 6], u: &[f64; WHEELS]) -> [f64; 6] {
-    let mut d = *c;
-    for (r, row) in a.iter().enumerate() {
+/// The stacked problem of eq 17 in its range-space form, what each active-set step solves.
+///
+/// With `C = √ξ W_v B` (2 × 4), `t = √ξ W_v v` and the substitution `z = Γ u`, the step for the
+/// free torques F (the others held at their bounds) is
+///
+/// ```text
+/// min ‖z_F‖² + ‖Ĉ_F z_F − t'‖²,   Ĉ = C Γ⁻¹,   t' = t − C_A u_A
+/// ```
+///
+/// whose solution is `z_F = Ĉ_Fᵀ M⁻¹ t'` with the 2 × 2 matrix `M = I + Ĉ_F Ĉ_Fᵀ` (the
+/// push-through identity). Only a 2 × 2 system is solved however many torques are free, and it
+/// is well conditioned: its eigenvalues are at least 1 and its determinant is evaluated as
+/// `1 + ‖ĉ₀‖² + ‖ĉ₁‖² + Σ_{i<j} (ĉ₀ᵢ ĉ₁ⱼ − ĉ₀ⱼ ĉ₁ᵢ)²` (Lagrange's identity for
+/// `‖ĉ₀‖²‖ĉ₁‖² − (ĉ₀·ĉ₁)²`), a sum of non-negative terms with no cancellation. Cramer's rule
+/// is forward stable for 2 × 2 systems, and no normal equations of the ill-conditioned 4 × 4
+/// Hessian (`ξ` and Γ span ten decades) are ever formed.
+#[derive(Clone, Copy, Debug)]
+struct RangeForm {
+    /// `C = √ξ W_v B`.
+    weighted: [[f64; WHEELS]; 2],
+    /// `t = √ξ W_v v`.
+    target: [f64; 2],
+    /// `Ĉ = C Γ⁻¹`.
+    scaled: [[f64; WHEELS]; 2],
+    /// `Γᵢ⁻¹`.
+    inverse_cost: [f64; WHEELS],
+    /// `Γᵢ²`.
+    gamma_squared: [f64; WHEELS],
+}
+
+impl RangeForm {
+    /// The range-space form of a [`Problem::is_well_formed`] problem, or `None` when `Γ⁻¹` or
+    /// `‖Ĉ‖²` overflows `f64` (a Γ below about 1e-308, or `√ξ W_v B Γ⁻¹` above about 1e150:
+    /// no vehicle's numbers).
+    fn new(problem: &Problem) -> Option<Self> {
+        let root_xi = libm::sqrt(problem.xi);
+        let mut form = RangeForm {
+            weighted: [[0.0; WHEELS]; 2],
+            target: [0.0; 2],
+            scaled: [[0.0; WHEELS]; 2],
+            inverse_cost: [0.0; WHEELS],
+            gamma_squared: [0.0; WHEELS],
+        };
         for i in 0..WHEELS {
-            d[r] -= row[i] * u[i];
+            form.inverse_cost[i] = 1.0 / problem.cost[i];
+            form.gamma_squared[i] = problem.cost[i] * problem.cost[i];
         }
-    }
-    d
-}
-
-/// The least-squares step `p` (zero on bound torques) minimising `‖A_free p_free − d‖`, by
-/// Householder QR of the free columns. A rank-deficient column gives a zero step for it.
-fn least_squares(a: &[[f64; WHEELS]; 6], free: &[bool; WHEELS], d: &[f64; 6]) -> [f64; WHEELS] {
-    let mut columns = [0usize; WHEELS];
-    let mut n = 0;
-    for (i, &is_free) in free.iter().enumerate() {
-        if is_free {
-            columns[n] = i;
-            n += 1;
-        }
-    }
-    // One fixed-size QR per number of free torques, so that every loop has constant bounds.
-    match n {
-        1 => least_squares_of::<1>(a, &columns, d),
-        2 => least_squares_of::<2>(a, &columns, d),
-        3 => least_squares_of::<3>(a, &columns, d),
-        4 => least_squares_of::<4>(a, &columns, d),
-        _ => [0.0; WHEELS],
-    }
-}
-
-/// [`least_squares`] for `N` free torques, the first `N` of `columns`.
-#[inline]
-fn least_squares_of<const N: usize>(
-    a: &[[f64; WHEELS]; 6],
-    columns: &[usize; WHEELS],
-    d: &[f64; 6],
-) -> [f64; WHEELS] {
-    let mut m = [[0.0; N]; 6];
-    for r in 0..6 {
-        for k in 0..N {
-            m[r][k] = a[r][columns[k]];
-        }
-    }
-    let mut rhs = *d;
-    for k in 0..N {
-        let mut norm = 0.0;
-        for row in m.iter().skip(k) {
-            norm += row[k] * row[k];
-        }
-        let norm = libm::sqrt(norm);
-        if norm == 0.0 {
-            continue;
-        }
-        let alpha = if m[k][k] > 0.0 { -norm } else { norm };
-        let mut v = [0.0; 6];
-        for r in k..6 {
-            v[r] = m[r][k];
-        }
-        v[k] -= alpha;
-        let mut v_norm = 0.0;
-        for x in v.iter().skip(k) {
-            v_norm += x * x;
-        }
-        if v_norm == 0.0 {
-            continue;
-        }
-        for j in k..N {
-            let mut s = 0.0;
-            for r in k..6 {
-                s += v[r] * m[r][j];
-            }
-            let f = 2.0 * s / v_norm;
-            for r in k..6 {
-                m[r][j] -= f * v[r];
+        let mut size = 0.0;
+        for j in 0..2 {
+            let w = root_xi * problem.demand_weight[j];
+            form.target[j] = w * problem.demand[j];
+            for i in 0..WHEELS {
+                form.weighted[j][i] = w * problem.effectiveness[j][i];
+                form.scaled[j][i] = form.weighted[j][i] * form.inverse_cost[i];
+                size += form.scaled[j][i] * form.scaled[j][i];
             }
         }
-        let mut s = 0.0;
-        for r in k..6 {
-            s += v[r] * rhs[r];
-        }
-        let f = 2.0 * s / v_norm;
-        for r in k..6 {
-            rhs[r] -= f * v[r];
-        }
+        let finite = form.inverse_cost.iter().all(|x| x.is_finite())
+            && form.target.iter().all(|x| x.is_finite())
+            && (size * size).is_finite();
+        finite.then_some(form)
     }
-    let mut solution = [0.0; WHEELS];
-    for k in (0..N).rev() {
-        let mut s = rhs[k];
-        for j in k + 1..N {
-            s -= m[k][j] * solution[j];
+
+    /// The minimiser over the free torques with the others held at `u` (their bounds); the
+    /// bound torques are returned unchanged.
+    #[inline]
+    fn free_minimiser(&self, free: &[bool; WHEELS], u: &[f64; WHEELS]) -> [f64; WHEELS] {
+        // Masks rather than branches, so the sums below run the same way whatever is free.
+        let mask = free.map(|f| if f { 1.0 } else { 0.0 });
+        let mut rhs = self.target;
+        let mut x = [0.0; WHEELS];
+        let mut y = [0.0; WHEELS];
+        for i in 0..WHEELS {
+            let held = (1.0 - mask[i]) * u[i];
+            rhs[0] -= self.weighted[0][i] * held;
+            rhs[1] -= self.weighted[1][i] * held;
+            x[i] = mask[i] * self.scaled[0][i];
+            y[i] = mask[i] * self.scaled[1][i];
         }
-        solution[k] = if m[k][k] != 0.0 { s / m[k][k] } else { 0.0 };
+        let (mut xx, mut yy, mut xy, mut minors) = (0.0, 0.0, 0.0, 0.0);
+        for i in 0..WHEELS {
+            xx += x[i] * x[i];
+            yy += y[i] * y[i];
+            xy += x[i] * y[i];
+            for j in i + 1..WHEELS {
+                let minor = x[i] * y[j] - x[j] * y[i];
+                minors += minor * minor;
+            }
+        }
+        let det = 1.0 + xx + yy + minors;
+        let m0 = ((1.0 + yy) * rhs[0] - xy * rhs[1]) / det;
+        let m1 = ((1.0 + xx) * rhs[1] - xy * rhs[0]) / det;
+        let mut out = *u;
+        for i in 0..WHEELS {
+            if free[i] {
+                out[i] = self.inverse_cost[i] * (x[i] * m0 + y[i] * m1);
+            }
+        }
+        out
     }
-    let mut step = [0.0; WHEELS];
-    for k in 0..N {
-        step[columns[k]] = solution[k];
+
+    /// `t − C u`, the weighted demand residual (the top rows of the stacked `c − A u`).
+    #[inline]
+    fn demand_residual(&self, u: &[f64; WHEELS]) -> [f64; 2] {
+        let mut r = self.target;
+        for i in 0..WHEELS {
+            r[0] -= self.weighted[0][i] * u[i];
+            r[1] -= self.weighted[1][i] * u[i];
+        }
+        r
     }
-    step
 }
 
 /// Equal split (the `Equal` allocation): `T_i = F_x,des · R / 4`, clamped to each wheel's
