@@ -1,19 +1,25 @@
 //! Criterion: the generated `adaptive` controller against the interpreter, step for step on the
 //! same closed-loop sensor trace, and the code generator itself (strategy text → formatted Rust).
 //!
-//! The sensor trace is recorded once from the interpreter driving `dlc-mu-split` (the paper's
+//! The sensors are recorded once from the interpreter driving `dlc-mu-split` (the paper's
 //! Fig 4 manoeuvre), so both controllers see realistic states — fuzzy cells change, bounds bind
-//! sometimes — rather than one repeated vector. Each iteration steps through 1000 consecutive
-//! samples; divide the medians by 1000 for the time per step, and the two by each other for
-//! the speed ratio.
+//! sometimes — rather than one repeated vector. Each iteration starts from the controller state
+//! the closed loop had at step 4000 (both controllers are stepped through the first 4000
+//! samples) and steps through the next 1000, so every iteration replays the closed loop's own
+//! commands exactly; a controller left running over the trace again and again would drift into
+//! states the car never sees (wound-up integrators, bounds that bind every step). Divide the
+//! medians by 1000 for the time per step, and the two by each other for the speed ratio.
 
 use std::path::Path;
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion};
 use yawc_runtime::interp::Interpreter;
 use yawc_runtime::sim::{scenario, Overrides, Simulation};
 use yawc_runtime::{Controller, Sensors};
 
+/// Steps of the run-up (the straight entry) before the measured window.
+const PREFIX_LEN: usize = 4000;
+/// Measured steps per iteration (the lane change).
 const TRACE_LEN: usize = 1000;
 
 fn adaptive_source() -> String {
@@ -21,47 +27,76 @@ fn adaptive_source() -> String {
     std::fs::read_to_string(path).expect("strategies/adaptive.yaw")
 }
 
-/// `TRACE_LEN` sensor vectors from the middle of the μ-split lane change.
-fn sensor_trace(source: &str) -> Vec<Sensors> {
+/// The sensors of the first `PREFIX_LEN + TRACE_LEN` steps of the μ-split lane change, split
+/// into the run-up (the straight entry) and the measured lane change.
+fn sensor_trace(source: &str) -> (Vec<Sensors>, Vec<Sensors>) {
     let strategy = yawc_dsl::compile(source).expect("adaptive.yaw checks");
     let scenario = scenario("dlc-mu-split", &Overrides::default()).expect("built-in scenario");
     let mut controller = Interpreter::new(&strategy);
     let mut simulation = Simulation::new(&scenario);
-    let mut trace = Vec::with_capacity(TRACE_LEN);
-    let mut step = 0;
-    while !simulation.is_finished() && trace.len() < TRACE_LEN {
-        let sensors = simulation.sensors();
+    let mut sensors = Vec::with_capacity(PREFIX_LEN + TRACE_LEN);
+    while !simulation.is_finished() && sensors.len() < PREFIX_LEN + TRACE_LEN {
+        sensors.push(simulation.sensors());
         simulation.step(&mut controller);
-        // Skip the straight entry; keep the lane change.
-        if step >= 4000 {
-            trace.push(sensors);
-        }
-        step += 1;
     }
-    assert_eq!(trace.len(), TRACE_LEN, "the scenario is long enough");
-    trace
+    assert_eq!(
+        sensors.len(),
+        PREFIX_LEN + TRACE_LEN,
+        "the scenario is long enough"
+    );
+    let trace = sensors.split_off(PREFIX_LEN);
+    (sensors, trace)
+}
+
+/// `controller` after stepping through `prefix`: the closed loop's state at its end.
+fn run_up<C: Controller>(mut controller: C, prefix: &[Sensors]) -> C {
+    for sensors in prefix {
+        controller.step(sensors, 0.001);
+    }
+    controller
 }
 
 fn steps(c: &mut Criterion) {
     let source = adaptive_source();
-    let trace = sensor_trace(&source);
+    let (prefix, trace) = sensor_trace(&source);
     let strategy = yawc_dsl::compile(&source).expect("adaptive.yaw checks");
+    let generated_start = run_up(yawc_strategies::adaptive::Controller::new(), &prefix);
+    // Both replay the closed loop: the same commands as each other at every measured step.
+    let (mut generated, mut interpreter) = (
+        generated_start,
+        run_up(Interpreter::new(&strategy), &prefix),
+    );
+    for sensors in &trace {
+        assert_eq!(
+            generated.step(sensors, 0.001),
+            interpreter.step(sensors, 0.001)
+        );
+    }
     let mut group = c.benchmark_group("adaptive_step_x1000");
+    // Both are measured the same way: a fresh start per iteration, outside the measured time.
     group.bench_function("generated", |b| {
-        let mut controller = yawc_strategies::adaptive::Controller::new();
-        b.iter(|| {
-            for sensors in &trace {
-                black_box(controller.step(black_box(sensors), 0.001));
-            }
-        })
+        b.iter_batched_ref(
+            || generated_start,
+            |controller| {
+                for sensors in &trace {
+                    black_box(controller.step(black_box(sensors), 0.001));
+                }
+            },
+            BatchSize::PerIteration,
+        )
     });
     group.bench_function("interpreter", |b| {
-        let mut controller = Interpreter::new(&strategy);
-        b.iter(|| {
-            for sensors in &trace {
-                black_box(controller.step(black_box(sensors), 0.001));
-            }
-        })
+        // The interpreter holds its tables on the heap and is not `Copy`: its start is a fresh
+        // run-up.
+        b.iter_batched_ref(
+            || run_up(Interpreter::new(&strategy), &prefix),
+            |controller| {
+                for sensors in &trace {
+                    black_box(controller.step(black_box(sensors), 0.001));
+                }
+            },
+            BatchSize::PerIteration,
+        )
     });
     group.finish();
 }
