@@ -102,3 +102,74 @@ fn missing_file_and_unwritable_output_exit_1() {
     assert!(String::from_utf8_lossy(&run.stderr).contains("cannot write"));
     let _ = std::fs::remove_file(&file);
 }
+
+/// `report.md` without its header (which says which engine ran what) and `report.json` without
+/// the per-result engine.
+fn engine_free(dir: &Path) -> (String, String) {
+    let md = std::fs::read_to_string(dir.join("report.md")).expect("report.md written");
+    let body = md
+        .split_once("\n## ")
+        .map(|(_, rest)| rest.to_owned())
+        .expect("report.md has sections");
+    let json = std::fs::read_to_string(dir.join("report.json")).expect("report.json written");
+    let json: String = json
+        .lines()
+        .filter(|l| !l.contains("\"engine\""))
+        .collect::<Vec<_>>()
+        .join("\n");
+    (body, json)
+}
+
+#[test]
+fn generated_and_interpreted_reports_are_identical() {
+    let files = [strategy("ordinary.yaw"), strategy("adaptive.yaw")];
+    let (generated, interp) = (scratch("generated"), scratch("interp"));
+    let run = |engine: &str, out: &Path| {
+        let mut args = vec!["report", "--engine", engine, "--out"];
+        let out = out.display().to_string();
+        args.push(&out);
+        args.extend(files.iter().map(String::as_str));
+        let run = yawc(&args);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        String::from_utf8_lossy(&run.stdout).into_owned()
+    };
+    let stdout = run("generated", &generated);
+    // The strategies as written (8 main runs, adaptive in the ablation table, both in the speed
+    // and μ rows, ordinary in every K-range row and adaptive in the one at its own range, both
+    // at gain × 1, ordinary at its own design μ) have compiled controllers; the other variants
+    // run through the interpreter.
+    assert!(
+        stdout.contains("(81 runs, 47 through generated controllers;"),
+        "{stdout}"
+    );
+    assert!(run("interp", &interp).contains("(81 runs, 0 through generated controllers;"));
+    let md = std::fs::read_to_string(generated.join("report.md")).expect("report.md written");
+    assert!(
+        md.contains("(`strategies/adaptive.yaw`, generated controller)"),
+        "{md}"
+    );
+    let (a, b) = (engine_free(&generated), engine_free(&interp));
+    assert!(a.0 == b.0, "report.md differs between the engines");
+    assert!(a.1 == b.1, "report.json differs between the engines");
+}
+
+#[test]
+fn an_unknown_report_engine_is_refused() {
+    let run = yawc(&[
+        "report",
+        "--engine",
+        "jit",
+        "--out",
+        &scratch("jit").display().to_string(),
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("unknown engine `jit`; valid engines: generated, interp"),
+        "{stderr}"
+    );
+}

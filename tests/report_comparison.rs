@@ -15,6 +15,7 @@ fn entry(file: &str) -> Entry {
         label: strategy.name.clone(),
         source: PathBuf::from(file),
         strategy,
+        compiled: None,
     }
 }
 

@@ -24,6 +24,7 @@ use yawc_dsl::ir::{BinOp, Expr, Func, Signal, Strategy, WheelSignal};
 
 use crate::interp::Interpreter;
 use crate::sim::{self, Metrics, Overrides, Run, Scenario};
+use crate::Controller;
 
 /// The scenarios of the report, in the order they appear.
 pub const SCENARIOS: [&str; 4] = ["dlc-mu-split", "dlc-joint", "split-mu-braking", "dlc-dry"];
@@ -53,6 +54,10 @@ pub const SENSITIVITY_DESIGN_MU: [f64; 5] = [1.0, 0.75, 0.5, 0.3, 0.2];
 /// road (section 3.2) the paper gives no figure, only that adaptive is best.
 pub const PAPER_MU_SPLIT_REDUCTION: (f64, f64) = (55.0, 58.8);
 
+/// A constructor of a controller generated from a strategy text and compiled into the binary
+/// (what `yawc_strategies::by_source_hash` returns).
+pub type CompiledController = fn() -> Box<dyn Controller + Send>;
+
 /// A strategy to compare, under the label the report uses for it.
 #[derive(Clone, Debug)]
 pub struct Entry {
@@ -62,6 +67,11 @@ pub struct Entry {
     pub source: PathBuf,
     /// The checked strategy.
     pub strategy: Strategy,
+    /// The controller generated from the same text, if one is compiled in: every run of a
+    /// strategy equal to this one (the strategy as written, on any scenario) uses it; variants
+    /// built in memory (K range, gain factor, design μ) have no compiled controller and run
+    /// through the interpreter. The two are bit-identical (`tests/codegen_engines.rs`).
+    pub compiled: Option<CompiledController>,
 }
 
 /// What to report on.
@@ -100,6 +110,8 @@ pub struct ReportSummary {
     pub plots: Vec<PathBuf>,
     /// The number of simulations run.
     pub runs: usize,
+    /// How many of them used a compiled controller (the rest, the interpreter).
+    pub generated_runs: usize,
     /// The outcome of each acceptance check of the comparison.
     pub checks: Vec<Check>,
 }
@@ -149,8 +161,25 @@ struct Job {
     scenario: Scenario,
 }
 
-/// Runs `jobs` on all cores; `progress` is called once per finished run with a line to print.
-fn run_jobs(jobs: &[Job], progress: &(dyn Fn(&str) + Sync)) -> Vec<Run> {
+/// The compiled controller for `strategy`, if one of `compiled` was generated from it.
+fn compiled_for(
+    compiled: &[(&Strategy, CompiledController)],
+    strategy: &Strategy,
+) -> Option<CompiledController> {
+    compiled
+        .iter()
+        .find(|(s, _)| *s == strategy)
+        .map(|(_, constructor)| *constructor)
+}
+
+/// Runs `jobs` on all cores, each through its compiled controller if `compiled` has one for
+/// its strategy and through the interpreter otherwise; `progress` is called once per finished
+/// run with a line to print.
+fn run_jobs(
+    jobs: &[Job],
+    compiled: &[(&Strategy, CompiledController)],
+    progress: &(dyn Fn(&str) + Sync),
+) -> Vec<Run> {
     let results: Vec<Mutex<Option<Run>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
@@ -161,11 +190,15 @@ fn run_jobs(jobs: &[Job], progress: &(dyn Fn(&str) + Sync)) -> Vec<Run> {
                 let index = next.fetch_add(1, Ordering::Relaxed);
                 let Some(job) = jobs.get(index) else { break };
                 let started = std::time::Instant::now();
-                let mut controller = Interpreter::new(&job.strategy);
-                let run = sim::run(&job.scenario, &mut controller);
+                let (mut controller, engine): (Box<dyn Controller + Send>, &str) =
+                    match compiled_for(compiled, &job.strategy) {
+                        Some(constructor) => (constructor(), "generated"),
+                        None => (Box::new(Interpreter::new(&job.strategy)), "interpreter"),
+                    };
+                let run = sim::run(&job.scenario, controller.as_mut());
                 let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
                 progress(&format!(
-                    "[{finished}/{}] {} on {}: {:.2} s{}",
+                    "[{finished}/{}] {} on {} ({engine}): {:.2} s{}",
                     jobs.len(),
                     job.label,
                     job.scenario.name,
@@ -420,7 +453,17 @@ pub fn write_report(
         plan.sensitivity.push(indices);
     }
 
-    let runs = run_jobs(&jobs, progress);
+    let compiled: Vec<(&Strategy, CompiledController)> = input
+        .strategies
+        .iter()
+        .chain(&input.ablations)
+        .filter_map(|e| e.compiled.map(|c| (&e.strategy, c)))
+        .collect();
+    let generated_runs = jobs
+        .iter()
+        .filter(|job| compiled_for(&compiled, &job.strategy).is_some())
+        .count();
+    let runs = run_jobs(&jobs, &compiled, progress);
 
     // Plots, one set per scenario with every strategy overlaid.
     let mut plots = Vec::new();
@@ -439,7 +482,7 @@ pub fn write_report(
     let metrics_of = |job: usize| &runs[job].metrics;
     let mut md = String::new();
     let mut checks = Vec::new();
-    write_header(&mut md, input);
+    write_header(&mut md, input, (generated_runs, jobs.len()));
     for (s, name) in SCENARIOS.iter().enumerate() {
         let rows: Vec<(&str, &Metrics)> = (0..per_scenario)
             .map(|k| {
@@ -521,6 +564,7 @@ pub fn write_report(
             "scenario": name,
             "results": (0..per_scenario).map(|k| serde_json::json!({
                 "strategy": input.strategies[k].label,
+                "engine": if input.strategies[k].compiled.is_some() { "generated" } else { "interpreter" },
                 "metrics": metrics_of(plan.main[s * per_scenario + k]),
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
@@ -536,6 +580,7 @@ pub fn write_report(
         json,
         plots,
         runs: jobs.len(),
+        generated_runs,
         checks,
     })
 }
@@ -566,24 +611,40 @@ struct Plan {
     design_mu: Vec<(f64, Vec<usize>)>,
 }
 
-fn write_header(md: &mut String, input: &ReportInput) {
+/// `(generated, total)`: how many runs used a compiled controller, out of all.
+fn write_header(md: &mut String, input: &ReportInput, (generated, total): (usize, usize)) {
     let _ = writeln!(
         md,
         "# yawc report: the paper's strategies on the yawc plant\n"
     );
+    let engines = if generated == 0 {
+        "each strategy runs through the IR interpreter".to_string()
+    } else {
+        format!(
+            "{generated} of the {total} runs use the controllers generated from the strategy \
+             texts and compiled into `yawc` (bit-identical to the IR interpreter, which runs the \
+             other {}: strategies not compiled in, such as the ablation variants, and the \
+             variants the sensitivity and design-μ tables build in memory)",
+            total - generated
+        )
+    };
     let _ = writeln!(
         md,
-        "Every number below was measured by `yawc report` in this run: each strategy runs \
-         through the IR interpreter on the yawc 7-DOF plant (Magic Formula tyres, in-wheel \
-         motors with the Table 3 envelope, preview driver) at a 1 ms control period. The \
-         controller sees the true μ under each wheel (an ideal estimator, as the paper assumes \
-         of its observer).\n"
+        "Every number below was measured by `yawc report` in this run: {engines}, on the yawc \
+         7-DOF plant (Magic Formula tyres, in-wheel motors with the Table 3 envelope, preview \
+         driver) at a 1 ms control period. The controller sees the true μ under each wheel (an \
+         ideal estimator, as the paper assumes of its observer).\n"
     );
     let _ = writeln!(md, "Strategies:\n");
     for e in &input.strategies {
+        let engine = if e.compiled.is_some() {
+            "generated controller"
+        } else {
+            "interpreter"
+        };
         let _ = writeln!(
             md,
-            "- **{}** (`{}`): {}",
+            "- **{}** (`{}`, {engine}): {}",
             e.label,
             e.source.display(),
             e.strategy.description

@@ -2,6 +2,11 @@
 //!
 //! Without files it reports on `strategies/{speed-only,ordinary,adaptive}.yaw` and the ablation
 //! variants in `strategies/ablation/` of this checkout.
+//!
+//! With `--engine generated` (the default) a strategy file whose text matches one compiled into
+//! this binary (`yawc-strategies`, by SHA-256) runs through its generated controller, and every
+//! other strategy or in-memory variant through the interpreter; `--engine interp` runs
+//! everything through the interpreter. The two give the same report, bit for bit.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -17,6 +22,10 @@ pub struct Args {
     /// Output directory.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
+    /// `generated`: the compiled-in controller of every strategy file that has one, the
+    /// interpreter for the rest; `interp`: the interpreter for everything.
+    #[arg(long, default_value = "generated")]
+    pub engine: String,
 }
 
 /// The checkout's `strategies/` directory (the CLI package lives at the workspace root).
@@ -24,8 +33,14 @@ fn strategies_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("strategies")
 }
 
-fn entry(path: &Path) -> Result<Entry, load::LoadError> {
-    let strategy = load::strategy(path)?;
+fn entry(path: &Path, generated: bool) -> Result<Entry, load::LoadError> {
+    let source = load::source(path)?;
+    let strategy = load::compile(path, &source)?;
+    let compiled = if generated {
+        yawc_strategies::by_source_hash(&yawc_dsl::sha256_hex(source.as_bytes()))
+    } else {
+        None
+    };
     // The report names default strategies by their place in the checkout, not this machine.
     let shown = path
         .strip_prefix(env!("CARGO_MANIFEST_DIR"))
@@ -35,6 +50,7 @@ fn entry(path: &Path) -> Result<Entry, load::LoadError> {
         label: strategy.name.clone(),
         source: shown,
         strategy,
+        compiled,
     })
 }
 
@@ -53,6 +69,14 @@ fn yaw_files(dir: &Path) -> Vec<PathBuf> {
 }
 
 pub fn run(args: Args) -> ExitCode {
+    let generated = match args.engine.as_str() {
+        "generated" => true,
+        "interp" => false,
+        other => {
+            eprintln!("error: unknown engine `{other}`; valid engines: generated, interp");
+            return ExitCode::from(1);
+        }
+    };
     let (files, ablation_files) = if args.files.is_empty() {
         let dir = strategies_dir();
         let main = ["speed-only", "ordinary", "adaptive"]
@@ -67,7 +91,7 @@ pub fn run(args: Args) -> ExitCode {
     let mut load_all = |paths: &[PathBuf]| -> Vec<Entry> {
         paths
             .iter()
-            .filter_map(|p| entry(p).map_err(|_| failed = true).ok())
+            .filter_map(|p| entry(p, generated).map_err(|_| failed = true).ok())
             .collect()
     };
     let strategies = load_all(&files);
@@ -84,9 +108,11 @@ pub fn run(args: Args) -> ExitCode {
         Ok(summary) => {
             let held = summary.checks.iter().filter(|c| c.holds).count();
             println!(
-                "wrote {} ({} runs, {} plots); {held} of {} expected orderings hold",
+                "wrote {} ({} runs, {} through generated controllers; {} plots); {held} of {} \
+                 expected orderings hold",
                 summary.markdown.display(),
                 summary.runs,
+                summary.generated_runs,
                 summary.plots.len(),
                 summary.checks.len()
             );
