@@ -184,9 +184,9 @@ fn optimal_solve(optimal: &OptimalAllocation, env: &Env<'_>) -> TokenStream {
             lower,
             upper,
         };
-        if !problem.is_well_formed() {
+        let Some(solution) = try_solve_active_set(&problem, &mut next.allocator, #max_iterations) else {
             break 'allocation None;
-        }
-        let torque = solve_active_set(&problem, &mut next.allocator, #max_iterations).torque;
+        };
+        let torque = solution.torque;
     }
 }

@@ -52,7 +52,7 @@ const ROOT_RESERVED: &[&str] = &[
     "demand_residual",
     "cost_weights",
     "workload_weights",
-    "solve_active_set",
+    "try_solve_active_set",
     "friction_torque_limit",
     "pid_output",
     "tuned_gains",
@@ -69,7 +69,7 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
     let mut out = quote! {
         #[allow(unused_imports)]
         use yawc_runtime::allocation::{
-            cost_weights, demand_residual, equal_split, fallback_torques, friction_torque_limit, solve_active_set, workload_weights,
+            cost_weights, demand_residual, equal_split, fallback_torques, friction_torque_limit, try_solve_active_set, workload_weights,
             ActiveSetState, BoundsConfig, MotorEnvelope, Problem, WheelInputs, Weights,
         };
         #[allow(unused_imports)]

@@ -26,15 +26,16 @@
 //!    [`allocation::effectiveness`]`(δ_f)`, bounds from [`allocation::wheel_bounds`], ψ from
 //!    [`allocation::workload_weights`] on the previous period's torques, Γ from
 //!    [`allocation::cost_weights`], `W_v` (both entries, in order) and ξ evaluated, then
-//!    [`allocation::solve_active_set`] (warm-started) or [`allocation::clarabel::solve`] (which
-//!    allocates: the std reference path, not the ECU path). `allocation_residual = ‖B u − v‖`
+//!    [`allocation::try_solve_active_set`] (warm-started) or [`allocation::clarabel::solve`]
+//!    (which allocates: the std reference path, not the ECU path); either refuses a problem
+//!    that is not well formed. `allocation_residual = ‖B u − v‖`
 //!    with `v = [fx_des, mz_des]`.
 //!
 //! # Safe fallback
 //!
 //! The step is *good* when `dt` is finite and positive, every sensor is finite, every signal and
-//! `mz_des` are finite, the allocation problem is well formed and solved, and the torques are
-//! finite. Otherwise the command is the fallback: torques
+//! `mz_des` are finite, the solver accepts the allocation problem (it is well formed), and the
+//! torques are finite. Otherwise the command is the fallback: torques
 //! [`allocation::fallback_torques`]`(fx_des)`, the equal split of `fx_des` (0 if not finite)
 //! within each wheel's motor envelope and, when the strategy uses it, friction bound (zero on a
 //! wheel whose inputs are not finite), `mz_des = 0`, `allocation_residual = 0`, `fallback = true`, the
@@ -689,16 +690,13 @@ impl Model {
                     lower,
                     upper,
                 };
-                if !problem.is_well_formed() {
-                    return None;
-                }
                 match o.solver {
                     Solver::ActiveSet { max_iterations } => {
-                        allocation::solve_active_set(
+                        allocation::try_solve_active_set(
                             &problem,
                             &mut state.warm_start,
                             max_iterations,
-                        )
+                        )?
                         .torque
                     }
                     Solver::Clarabel { power_limit } => {

@@ -2,7 +2,8 @@
 
 use yawc_runtime::allocation::clarabel::{self, PowerLimit};
 use yawc_runtime::allocation::{
-    effectiveness, solve_active_set, ActiveSetState, Geometry, Problem, WHEELS,
+    effectiveness, solve_active_set, try_solve_active_set, ActiveSetState, Geometry, Problem,
+    WHEELS,
 };
 
 /// splitmix64: a small, seeded, dependency-free generator for reproducible problems.
@@ -244,5 +245,27 @@ fn overflowing_weights_are_refused_not_solved() {
         let solution = solve_active_set(&problem, &mut state, 10);
         assert!(!solution.converged, "cost {cost}: {solution:?}");
         assert!(within_bounds(&problem, &solution.torque));
+        // The engines' entry point refuses it and leaves the warm start alone.
+        let mut warm = ActiveSetState {
+            torque: [12.0, -3.0, 40.0, 7.5],
+            ..ActiveSetState::new()
+        };
+        assert!(try_solve_active_set(&problem, &mut warm, 10).is_none());
+        assert_eq!(warm.torque, [12.0, -3.0, 40.0, 7.5]);
     }
+}
+
+#[test]
+fn try_solve_agrees_with_solve_on_accepted_problems_and_refuses_ill_formed_ones() {
+    let mut rng = Rng(0x7a11_0c0d);
+    for _ in 0..1000 {
+        let problem = random_problem(&mut rng);
+        let (mut a, mut b) = (ActiveSetState::new(), ActiveSetState::new());
+        let tried = try_solve_active_set(&problem, &mut a, 20);
+        assert_eq!(tried, Some(solve_active_set(&problem, &mut b, 20)));
+        assert_eq!(a, b);
+    }
+    let mut problem = saturated([1.0, 1.0]);
+    problem.demand[1] = f64::INFINITY;
+    assert!(try_solve_active_set(&problem, &mut ActiveSetState::new(), 20).is_none());
 }

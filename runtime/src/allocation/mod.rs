@@ -411,17 +411,31 @@ pub struct Solution {
 
 /// Härkegård's active-set WLS solve of `problem`, warm-started from `state` and updating it.
 ///
-/// The problem must be [`Problem::is_well_formed`], with numbers whose range-space form
-/// (`RangeForm`) does not overflow `f64`; otherwise the torques are the warm start clamped to
-/// the bounds (finite if the bounds are) and `converged` is false. Never panics,
-/// never allocates; at most `max_iterations` least-squares steps.
+/// A problem [`try_solve_active_set`] refuses gets the warm start clamped to the bounds
+/// (finite if the bounds are) with `converged` false. Never panics, never allocates; at most
+/// `max_iterations` least-squares steps.
 pub fn solve_active_set(
     problem: &Problem,
     state: &mut ActiveSetState,
     max_iterations: u32,
 ) -> Solution {
+    if let Some(solution) = try_solve_active_set(problem, state, max_iterations) {
+        return solution;
+    }
+    let (u, _) = feasible_start(problem, state);
+    state.torque = u;
+    state.active = [Active::Free; WHEELS];
+    Solution {
+        torque: u,
+        iterations: 0,
+        converged: false,
+    }
+}
+
+/// The warm start made consistent with `problem`'s bounds: the previous torques clamped (0 for
+/// a non-finite one), and the previous active bounds held where they are finite.
+fn feasible_start(problem: &Problem, state: &ActiveSetState) -> ([f64; WHEELS], [Active; WHEELS]) {
     let (lower, upper) = (problem.lower, problem.upper);
-    // Feasible start consistent with the active set.
     let mut u = [0.0; WHEELS];
     let mut active = state.active;
     for i in 0..WHEELS {
@@ -440,20 +454,23 @@ pub fn solve_active_set(
             _ => active[i] = Active::Free,
         }
     }
-    let range_form = if problem.is_well_formed() {
-        RangeForm::new(problem)
-    } else {
-        None
-    };
-    let Some(scaled) = range_form else {
-        state.torque = u;
-        state.active = [Active::Free; WHEELS];
-        return Solution {
-            torque: u,
-            iterations: 0,
-            converged: false,
-        };
-    };
+    (u, active)
+}
+
+/// [`solve_active_set`] for a caller with a fallback of its own (both engines use it): `None`,
+/// with `state` untouched, unless `problem` is [`Problem::is_well_formed`] with numbers whose
+/// range-space form (`RangeForm`) does not overflow `f64`.
+pub fn try_solve_active_set(
+    problem: &Problem,
+    state: &mut ActiveSetState,
+    max_iterations: u32,
+) -> Option<Solution> {
+    if !problem.is_well_formed() {
+        return None;
+    }
+    let scaled = RangeForm::new(problem)?;
+    let (lower, upper) = (problem.lower, problem.upper);
+    let (mut u, mut active) = feasible_start(problem, state);
     let mut iterations = 0;
     let mut converged = false;
     while iterations < max_iterations {
@@ -547,11 +564,11 @@ pub fn solve_active_set(
     }
     state.torque = u;
     state.active = active;
-    Solution {
+    Some(Solution {
         torque: u,
         iterations,
         converged,
-    }
+    })
 }
 
 /// Relative tolerance below zero a multiplier may have and still count as non-negative.
