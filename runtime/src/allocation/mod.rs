@@ -468,7 +468,7 @@ pub fn try_solve_active_set(
     if !problem.is_well_formed() {
         return None;
     }
-    let scaled = RangeForm::new(problem)?;
+    let form = RangeForm::new(problem)?;
     let (lower, upper) = (problem.lower, problem.upper);
     let (mut u, mut active) = feasible_start(problem, state);
     let mut iterations = 0;
@@ -481,7 +481,7 @@ pub fn try_solve_active_set(
             active[2] == Active::Free,
             active[3] == Active::Free,
         ];
-        let target = scaled.free_minimiser(&free, &u);
+        let target = form.free_minimiser(&free, &u);
         let mut feasible = true;
         for i in 0..WHEELS {
             if free[i] && (target[i] < lower[i] || target[i] > upper[i]) {
@@ -492,7 +492,7 @@ pub fn try_solve_active_set(
             u = target;
             // Lagrange multipliers of the active bounds: λᵢ = sᵢ (Aᵀ(c − A u))ᵢ, sᵢ = +1 upper,
             // −1 lower, with the stacked A and c of eq 17.
-            let residual = scaled.demand_residual(&u);
+            let residual = form.demand_residual(&u);
             let mut most_negative = 0.0;
             let mut release = WHEELS;
             for i in 0..WHEELS {
@@ -505,10 +505,10 @@ pub fn try_solve_active_set(
                     continue;
                 }
                 let demand_part = [
-                    scaled.weighted[0][i] * residual[0],
-                    scaled.weighted[1][i] * residual[1],
+                    form.weighted[0][i] * residual[0],
+                    form.weighted[1][i] * residual[1],
                 ];
-                let cost_part = scaled.gamma_squared[i] * u[i];
+                let cost_part = form.gamma_squared[i] * u[i];
                 let gradient = demand_part[0] + demand_part[1] - cost_part;
                 let scale =
                     libm::fabs(demand_part[0]) + libm::fabs(demand_part[1]) + libm::fabs(cost_part);
