@@ -1,8 +1,9 @@
 //! The paper's comparison as a Markdown report: every strategy on every scenario, ablation, sensitivity.
 //!
-//! [`write_report`] runs each strategy (through the [`Interpreter`]) on the paper's manoeuvres and
-//! writes `report.md`, `report.json` and the SVG plots of the paper's Figs 5 and 7 into one
-//! directory. Every number in the report is measured in that run; the text around the tables
+//! [`write_report`] runs each strategy on the paper's manoeuvres and writes `report.md`,
+//! `report.json` and the SVG plots of the paper's Figs 5 and 7 into one directory. A run whose
+//! strategy equals an [`Entry`] with a compiled controller uses that generated controller;
+//! every other run, the [`Interpreter`] (the two are bit-identical). Every number in the report is measured in that run; the text around the tables
 //! states which strategy is better only by comparing those numbers.
 //!
 //! Strategies are graded against two references computed from the plant's own parameters (see
@@ -69,8 +70,8 @@ pub struct Entry {
     pub strategy: Strategy,
     /// The controller generated from the same text, if one is compiled in: every run of a
     /// strategy equal to this one (the strategy as written, on any scenario) uses it; variants
-    /// built in memory (K range, gain factor, design μ) have no compiled controller and run
-    /// through the interpreter. The two are bit-identical (`tests/codegen_engines.rs`).
+    /// built in memory that differ from it (K range, gain factor, design μ) run through the
+    /// interpreter. The two are bit-identical (`tests/codegen_engines.rs`).
     pub compiled: Option<CompiledController>,
 }
 
