@@ -47,7 +47,7 @@
 //!
 //! The controller reads the adhesion under each wheel from [`Sensors::mu`]; the simulator puts
 //! the true value there: an ideal estimator, as the paper assumes its second-order observer
-//! [17] to be. A real estimator plugs in upstream of [`Controller::step`] by filling
+//! \[17\] to be. A real estimator plugs in upstream of [`Controller::step`] by filling
 //! `Sensors::mu` (see [`MuSource`] and [`Interpreter::with_mu_source`]), nothing inside the
 //! strategy changes.
 //!

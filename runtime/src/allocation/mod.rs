@@ -114,7 +114,7 @@ impl MotorEnvelope {
 /// Eq 10 prints `F_y = −K_α √(1 − (F_x/μF_z)²) (μ/k) atan(K_α π α / (2 μ F_z))` without defining
 /// `k`. yawc reads `K_α μ / k` as `2 μ F_z / π` (i.e. `k = π K_α / (2 F_z)`), the only choice
 /// for which eq 10 has slope `K_α` at small α and saturates at the friction ellipse at large α
-/// (the simplified tyre of the paper's ref [2]). With that reading eq 10 substituted into eq 9
+/// (the simplified tyre of the paper's ref \[2\]). With that reading eq 10 substituted into eq 9
 /// collapses to `|F_x| ≤ μF_z` for every α, so it cannot be used with the *same* F_x on both
 /// sides; yawc evaluates it at `F_x = 0`: the lateral force the tyre carries at its current slip
 /// angle, which the longitudinal force must leave room for. `stiffness` is the tyre's (half the
