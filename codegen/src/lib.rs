@@ -117,10 +117,11 @@
 //!
 //! # Where the time goes
 //!
-//! A generated step of `adaptive` spends about half of its time in the four fuzzy systems
-//! (most of it in their 100-sample centroids) and under a third in the active-set solve (the
-//! runtime's fixed-size kernel, shared with the interpreter, whose arithmetic the generated
-//! code may not reorder). The centroid sums are taken in the kernel's fixed lane order
+//! A generated step of `adaptive` spends over half of its time in the four fuzzy systems (most
+//! of it in their 100-sample centroids) and about a tenth in the active-set solve (the
+//! runtime's fixed-size kernel, one 2 × 2 system per iteration, shared with the interpreter,
+//! whose arithmetic the generated code may not reorder); the four friction bounds with their
+//! `atan` take most of the rest. The centroid sums are taken in the kernel's fixed lane order
 //! (`CENTROID_LANES` partial sums, see `yawc_runtime::kernels::fuzzy`), so the loop works on
 //! blocks of four samples with no serial chain of additions; what is left is the shaping of
 //! the (up to three) terms of each block in the range of the fired terms. Generation time is

@@ -173,12 +173,12 @@ fn compiled_for(
         .map(|(_, constructor)| *constructor)
 }
 
-/// Runs `jobs` on all cores, each through its compiled controller if `compiled` has one for
-/// its strategy and through the interpreter otherwise; `progress` is called once per finished
-/// run with a line to print.
+/// Runs `jobs` on all cores, each through its entry of `constructors` (one per job) if it has
+/// one and through the interpreter otherwise; `progress` is called once per finished run with
+/// a line to print.
 fn run_jobs(
     jobs: &[Job],
-    compiled: &[(&Strategy, CompiledController)],
+    constructors: &[Option<CompiledController>],
     progress: &(dyn Fn(&str) + Sync),
 ) -> Vec<Run> {
     let results: Vec<Mutex<Option<Run>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
@@ -192,7 +192,7 @@ fn run_jobs(
                 let Some(job) = jobs.get(index) else { break };
                 let started = std::time::Instant::now();
                 let (mut controller, engine): (Box<dyn Controller + Send>, &str) =
-                    match compiled_for(compiled, &job.strategy) {
+                    match constructors.get(index).copied().flatten() {
                         Some(constructor) => (constructor(), "generated"),
                         None => (Box::new(Interpreter::new(&job.strategy)), "interpreter"),
                     };
@@ -460,11 +460,12 @@ pub fn write_report(
         .chain(&input.ablations)
         .filter_map(|e| e.compiled.map(|c| (&e.strategy, c)))
         .collect();
-    let generated_runs = jobs
+    let constructors: Vec<Option<CompiledController>> = jobs
         .iter()
-        .filter(|job| compiled_for(&compiled, &job.strategy).is_some())
-        .count();
-    let runs = run_jobs(&jobs, &compiled, progress);
+        .map(|job| compiled_for(&compiled, &job.strategy))
+        .collect();
+    let generated_runs = constructors.iter().flatten().count();
+    let runs = run_jobs(&jobs, &constructors, progress);
 
     // Plots, one set per scenario with every strategy overlaid.
     let mut plots = Vec::new();

@@ -520,12 +520,7 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
                 }
             }
         }
-        let (moment, area) = (combine_lanes(&moment), combine_lanes(&area));
-        if area > 0.0 {
-            moment / area
-        } else {
-            0.5 * (self.universe[0] + self.universe[1])
-        }
+        centroid_of_lanes(&moment, &area, self.universe)
     }
 }
 
@@ -555,7 +550,18 @@ fn centroid(
         moment[lane] += x * membership;
         area[lane] += membership;
     }
-    let (moment, area) = (combine_lanes(&moment), combine_lanes(&area));
+    centroid_of_lanes(&moment, &area, universe)
+}
+
+/// The centroid from its per-lane moment and area sums: combined by [`combine_lanes`], the
+/// moment over the area, or the centre of `universe` when the area is zero (nothing fired).
+#[inline]
+fn centroid_of_lanes(
+    moment: &[f64; CENTROID_LANES],
+    area: &[f64; CENTROID_LANES],
+    universe: [f64; 2],
+) -> f64 {
+    let (moment, area) = (combine_lanes(moment), combine_lanes(area));
     if area > 0.0 {
         moment / area
     } else {
