@@ -1,41 +1,33 @@
-//! Compiles every `strategies/*.yaw` into a Rust controller module in `OUT_DIR` (prost-build's
-//! pattern), so every `cargo build` and `cargo test` proves the generated code compiles.
+//! Compiles every `strategies/*.yaw` and `strategies/ablation/*.yaw` into Rust controller
+//! modules in `OUT_DIR` (prost-build's pattern), so every `cargo build` and `cargo test` proves
+//! the generated code compiles.
 
 use std::path::{Path, PathBuf};
 
 fn main() {
     let manifest_dir = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap_or_default());
     let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").unwrap_or_default());
-    // A new or removed strategy file changes the directory listing; rerun then too.
+    // A new or removed strategy file changes the directory listing; rerun then too (cargo
+    // scans a directory given here recursively, so this covers `ablation/`).
     println!("cargo:rerun-if-changed={}", manifest_dir.display());
-    let paths = strategy_files(&manifest_dir);
-    let compiled = match yawc_codegen::compile_strategies(&paths, &out_dir) {
-        Ok(compiled) => compiled,
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(1);
-        }
-    };
-    if let Err(e) = yawc_codegen::write_boxed_registry(&compiled, &out_dir, "registry.rs") {
-        eprintln!("error: {e}");
-        std::process::exit(1);
-    }
+    compile_dir(&manifest_dir, &out_dir);
+    // The ablation variants (the report's ablation table runs them) in their own module.
+    compile_dir(&manifest_dir.join("ablation"), &out_dir.join("ablation"));
 
     // The code generator's own fixtures (shapes no shipped strategy uses: general fuzzy
     // kernel, weighted average, one-input systems, every stage omitted) are compiled too, so
     // the differential tests cover every form the generator emits.
     let fixtures_dir = manifest_dir.join("../codegen/tests/fixtures");
     println!("cargo:rerun-if-changed={}", fixtures_dir.display());
-    let fixtures_out = out_dir.join("codegen_fixtures");
-    let fixtures =
-        match yawc_codegen::compile_strategies(&strategy_files(&fixtures_dir), &fixtures_out) {
-            Ok(compiled) => compiled,
-            Err(e) => {
-                eprintln!("error: {e}");
-                std::process::exit(1);
-            }
-        };
-    if let Err(e) = yawc_codegen::write_boxed_registry(&fixtures, &fixtures_out, "registry.rs") {
+    compile_dir(&fixtures_dir, &out_dir.join("codegen_fixtures"));
+}
+
+/// Compiles the `.yaw` files directly in `dir` into `out` with their boxed registry
+/// (`registry.rs`); exits with the error on a strategy that does not compile.
+fn compile_dir(dir: &Path, out: &Path) {
+    let written = yawc_codegen::compile_strategies(&strategy_files(dir), out)
+        .and_then(|compiled| yawc_codegen::write_boxed_registry(&compiled, out, "registry.rs"));
+    if let Err(e) = written {
         eprintln!("error: {e}");
         std::process::exit(1);
     }

@@ -188,7 +188,9 @@ fn errors_exit_1_with_a_message() {
 
 #[test]
 fn generated_engine_matches_the_interpreter() {
-    let files = strategies();
+    // The strategies and the ablation variants are all compiled in.
+    let mut files = strategies();
+    files.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("strategies/ablation/no-correction.yaw"));
     let interp = yawc(&["--scenario", "dlc-mu-split", "--json"], &files);
     let generated = yawc(
         &[

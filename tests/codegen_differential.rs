@@ -19,7 +19,10 @@ fn pair(source: &str) -> (Interpreter, Box<dyn Controller + Send>) {
     let hash = yawc_dsl::sha256_hex(source.as_bytes());
     let generated = yawc_strategies::by_source_hash(&hash)
         .or_else(|| yawc_strategies::codegen_fixtures::by_source_hash(&hash))
-        .expect("every strategies/*.yaw and codegen fixture is compiled into yawc-strategies");
+        .expect(
+            "every strategies/*.yaw, strategies/ablation/*.yaw and codegen fixture is compiled \
+             into yawc-strategies",
+        );
     (Interpreter::new(&strategy), generated())
 }
 
@@ -55,9 +58,11 @@ impl Controller for Lockstep {
 fn every_strategy_matches_the_interpreter_on_every_scenario() {
     let sources = strategy_sources();
     assert!(sources.len() >= 3, "the paper's three strategies exist");
+    let ablations = ablation_sources();
+    assert!(ablations.len() >= 4, "the four ablation variants exist");
     let fixtures = fixture_sources();
     assert!(fixtures.len() >= 2, "the codegen fixtures exist");
-    for (file, source) in sources.iter().chain(&fixtures) {
+    for (file, source) in sources.iter().chain(&ablations).chain(&fixtures) {
         for spec in scenarios() {
             let scenario = scenario(spec.name, &Overrides::default()).expect("built-in scenario");
             let (interpreter, generated) = pair(source);
@@ -88,9 +93,13 @@ fn every_strategy_matches_the_interpreter_on_every_scenario() {
 
 #[test]
 fn every_strategy_matches_the_interpreter_on_random_sensor_sequences() {
-    for (file, source) in strategy_sources().iter().chain(&fixture_sources()) {
+    let sources = strategy_sources()
+        .into_iter()
+        .chain(ablation_sources())
+        .chain(fixture_sources());
+    for (file, source) in sources {
         for seed in 0..8u64 {
-            let (mut interpreter, mut generated) = pair(source);
+            let (mut interpreter, mut generated) = pair(&source);
             let mut rng = Rng(0xd1ff_0000 + seed);
             // Seeds 0–3 are clean sequences; 4–7 corrupt about one value in twenty.
             let p_bad = if seed < 4 { 0.0 } else { 0.05 };

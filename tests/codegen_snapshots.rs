@@ -1,4 +1,5 @@
-//! One insta snapshot per strategy of the generated `lib.rs`, and determinism of the output.
+//! One insta snapshot per strategy (and ablation variant) of the generated `lib.rs`, and
+//! determinism of the output.
 //!
 //! CI runs with `INSTA_UPDATE=no`: a strategy whose generated code changed (one rule-table cell
 //! of `adaptive.yaw` is a one-line diff in its snapshot) or a strategy without a snapshot fails
@@ -6,7 +7,7 @@
 
 mod codegen_support;
 
-use codegen_support::{fixture_sources, strategy_sources};
+use codegen_support::{ablation_sources, fixture_sources, strategy_sources};
 
 fn generate(source: &str) -> String {
     let (strategy, checked) = yawc_dsl::check(source).expect("shipped strategies check");
@@ -30,6 +31,14 @@ fn generated_lib_rs_of_every_strategy() {
 }
 
 #[test]
+fn generated_lib_rs_of_every_ablation_variant() {
+    insta::glob!("../strategies/ablation", "*.yaw", |path| {
+        let source = std::fs::read_to_string(path).expect("ablation variant readable");
+        insta::assert_snapshot!("ablation_lib_rs", generate_redacted(&source));
+    });
+}
+
+#[test]
 fn generated_lib_rs_of_every_codegen_fixture() {
     insta::glob!("../codegen/tests/fixtures", "*.yaw", |path| {
         let source = std::fs::read_to_string(path).expect("fixture readable");
@@ -39,7 +48,11 @@ fn generated_lib_rs_of_every_codegen_fixture() {
 
 #[test]
 fn codegen_is_deterministic() {
-    for (file, source) in strategy_sources().into_iter().chain(fixture_sources()) {
+    let sources = strategy_sources()
+        .into_iter()
+        .chain(ablation_sources())
+        .chain(fixture_sources());
+    for (file, source) in sources {
         let first = generate(&source);
         let second = generate(&source.clone());
         assert!(first == second, "{file}: two runs gave different bytes");

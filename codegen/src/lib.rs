@@ -83,8 +83,8 @@
 //! Crates with `alloc` that want to pick a controller at run time by the hash of a strategy
 //! text (as `yawc sim --engine generated` does) can also write a registry with
 //! [`write_boxed_registry`]. The `yawc-strategies` crate of this repository is a complete
-//! example: its `build.rs` compiles every `strategies/*.yaw`, so every `cargo test` proves the
-//! generated controllers compile.
+//! example: its `build.rs` compiles every `strategies/*.yaw` and `strategies/ablation/*.yaw`,
+//! so every `cargo test` proves the generated controllers compile.
 //!
 //! # What the generated code looks like
 //!

@@ -3,7 +3,8 @@
 //! [`write_report`] runs each strategy on the paper's manoeuvres and writes `report.md`,
 //! `report.json` and the SVG plots of the paper's Figs 5 and 7 into one directory. A run whose
 //! strategy equals an [`Entry`] with a compiled controller uses that generated controller;
-//! every other run, the [`Interpreter`] (the two are bit-identical). Every number in the report is measured in that run; the text around the tables
+//! every other run, the [`Interpreter`] (the two are bit-identical). Every number in the
+//! report is measured in that run; the text around the tables
 //! states which strategy is better only by comparing those numbers.
 //!
 //! Strategies are graded against two references computed from the plant's own parameters (see
@@ -625,8 +626,8 @@ fn write_header(md: &mut String, input: &ReportInput, (generated, total): (usize
         format!(
             "{generated} of the {total} runs use the controllers generated from the strategy \
              texts and compiled into `yawc` (bit-identical to the IR interpreter, which runs the \
-             other {}: strategies not compiled in, such as the ablation variants, and the \
-             variants the sensitivity and design-μ tables build in memory)",
+             other {}: strategy texts not compiled in, and the variants the sensitivity and \
+             design-μ tables build in memory)",
             total - generated
         )
     };

@@ -1,4 +1,5 @@
-//! Shared helpers of the code generator's integration tests: strategy sources, a seeded
+//! Shared helpers of the code generator's integration tests: strategy, ablation and fixture
+//! sources, a seeded
 //! generator of sensor vectors, and bit-exact command comparison.
 
 #![allow(dead_code)]
@@ -17,6 +18,11 @@ pub fn strategy_path(file: &str) -> PathBuf {
 /// Every `strategies/*.yaw`, sorted, with its text.
 pub fn strategy_sources() -> Vec<(String, String)> {
     yaw_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("strategies"))
+}
+
+/// Every `strategies/ablation/*.yaw` (the report's ablation variants), sorted, with its text.
+pub fn ablation_sources() -> Vec<(String, String)> {
+    yaw_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("strategies/ablation"))
 }
 
 /// The code generator's fixtures `codegen/tests/fixtures/*.yaw`, sorted, with their text.
