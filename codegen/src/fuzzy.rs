@@ -23,8 +23,10 @@
 //!    at the kernel's own sample points* `x_i = lo + (i + ½)·dx` (Rust's constant evaluation
 //!    rounds `+ − × ÷` as the processor does): blocks of `CENTROID_LANES` consecutive samples
 //!    aligned with the kernel's lanes (sample `i` is lane `i % CENTROID_LANES` in both), per
-//!    block only the terms that are non-zero somewhere in it (three for a uniform partition),
-//!    and per term the blocks where it is non-zero. `CentroidTable::centroid` sums only over
+//!    block the run of consecutive terms from the first to the last that is non-zero
+//!    somewhere in it (three for a uniform partition; the block's strengths are then one
+//!    slice of the activation, with no per-term index), and per term the blocks where it is
+//!    non-zero. `CentroidTable::centroid` sums only over
 //!    the blocks between the first and the last where a fired term is non-zero and combines the
 //!    lanes with the kernel's `combine_lanes`. Within a block the lanes are independent, so the
 //!    loop has no serial chain of additions beyond the one per lane that the kernel has too.

@@ -374,36 +374,88 @@ fn the_centroid_table_gives_the_kernels_centroid_bit_for_bit() {
     assert_eq!(centroid_width(&SEVEN, [-3.0, 3.0], 100), 3);
     // One input whose seven terms fire the output terms in a scrambled order, so that the
     // fired output terms are not always neighbours.
-    let consequents = [3u16, 0, 6, 2, 5, 1, 4];
-    let antecedents: Vec<u16> = (0..7).collect();
+    assert_table_matches_kernel(&SEVEN_TABLE, &SEVEN, &[3, 0, 6, 2, 5, 1, 4]);
+    // Nothing fired: the centre of the universe.
+    assert_eq!(SEVEN_TABLE.centroid(&[0.0; 7], Implication::Min), 0.0);
+}
+
+/// A partition that is not a chain: a wide trapezoid under three narrow triangles, so a block
+/// can see terms 0 and 3 without 1 and 2 (the table covers the run 0..=3 there).
+const OVERLAPPING: [MembershipFn; 4] = [
+    MembershipFn::Trapezoid {
+        a: -3.0,
+        b: -1.0,
+        c: 1.0,
+        d: 3.0,
+    },
+    MembershipFn::Triangle {
+        a: -3.0,
+        b: -2.5,
+        c: -2.0,
+    },
+    MembershipFn::Triangle {
+        a: -0.5,
+        b: 0.0,
+        c: 0.5,
+    },
+    MembershipFn::Triangle {
+        a: 2.0,
+        b: 2.5,
+        c: 3.0,
+    },
+];
+
+const OVERLAPPING_TABLE: CentroidTable<25, 4, 4> =
+    CentroidTable::new(&OVERLAPPING, [-3.0, 3.0], 100);
+
+#[test]
+fn the_centroid_table_covers_terms_that_are_not_neighbours() {
+    // Blocks near ±2.5 see the trapezoid and one outer triangle: the run spans all four.
+    assert_eq!(centroid_width(&OVERLAPPING, [-3.0, 3.0], 100), 4);
+    for consequents in [[0, 1, 2, 3], [3, 2, 1, 0], [1, 3, 0, 2]] {
+        assert_table_matches_kernel(&OVERLAPPING_TABLE, &OVERLAPPING, &consequents);
+    }
+}
+
+/// `table` (of `terms` over [-3, 3], 100 samples) against the kernel's centroid, bit for bit:
+/// one input with `terms` over [-3, 3], its term `i` firing output term `consequents[i]`, on a
+/// dense grid beyond the universe, under min and product implication.
+fn assert_table_matches_kernel<const B: usize, const K: usize, const T: usize>(
+    table: &CentroidTable<B, K, T>,
+    terms: &[MembershipFn; T],
+    consequents: &[u16; T],
+) {
     let universe = Scaling {
         range: [-3.0, 3.0],
         universe: [-3.0, 3.0],
     };
+    let antecedents: Vec<u16> = (0..T as u16).collect();
     for implication in [Implication::Min, Implication::Product] {
         let system = FuzzySystem {
             inputs: &[universe],
-            input_terms: &SEVEN,
+            input_terms: terms,
             output: universe,
-            output_terms: &SEVEN,
+            output_terms: terms,
             antecedents: &antecedents,
-            consequents: &consequents,
+            consequents,
             and: AndOp::Min,
             implication,
             defuzzifier: Defuzzifier::Centroid { resolution: 100 },
         };
         for i in -3100..=3100 {
             let x = f64::from(i) * 1e-3;
-            let mut activation = [0.0; 7];
+            let mut activation = [0.0; T];
             let kernel = evaluate(&system, &[x], &mut activation);
-            let table = affine(
-                SEVEN_TABLE.centroid(&activation, implication),
+            let centroid = affine(
+                table.centroid(&activation, implication),
                 universe.universe,
                 universe.range,
             );
-            assert_eq!(table.to_bits(), kernel.to_bits(), "{implication:?} at {x}");
+            assert_eq!(
+                centroid.to_bits(),
+                kernel.to_bits(),
+                "{consequents:?} {implication:?} at {x}"
+            );
         }
     }
-    // Nothing fired: the centre of the universe.
-    assert_eq!(SEVEN_TABLE.centroid(&[0.0; 7], Implication::Min), 0.0);
 }

@@ -348,9 +348,10 @@ pub fn combine_lanes(lanes: &[f64; CENTROID_LANES]) -> f64 {
 }
 
 /// One block of [`CENTROID_LANES`] consecutive centroid samples of a [`CentroidTable`]: the
-/// `K` output terms non-zero at any of them (in term order, padded by repeating the first with
-/// zero memberships), and those terms' memberships at each sample point.
-pub type CentroidBlock<const K: usize> = ([usize; K], [[f64; CENTROID_LANES]; K]);
+/// first of the `K` consecutive output terms it covers, and those terms' memberships at each
+/// sample point (every term non-zero in the block is among them; a covered term that is zero
+/// there has zero memberships).
+pub type CentroidBlock<const K: usize> = (usize, [[f64; CENTROID_LANES]; K]);
 
 /// Number of [`CENTROID_LANES`]-sample blocks of a centroid with `resolution` samples (0
 /// counts as 1, as in [`evaluate`]).
@@ -388,22 +389,27 @@ const fn non_zero_in_block(
     false
 }
 
-/// The largest number of `terms` non-zero in one block of the centroid's samples (at least 1):
-/// the `K` of a [`CentroidTable`] over these terms.
+/// The widest run of consecutive `terms` a block of the centroid's samples needs, from the
+/// first to the last term non-zero in it (at least 1): the `K` of a [`CentroidTable`] over
+/// these terms. For a uniform partition of triangles, 3 (a block around a peak sees the two
+/// neighbours' feet); never more than the number of terms.
 pub const fn centroid_width(terms: &[MembershipFn], universe: [f64; 2], resolution: u32) -> usize {
     let mut width = 1;
     let mut b = 0;
     while b < centroid_blocks(resolution) {
-        let mut count = 0;
+        let (mut first, mut last) = (usize::MAX, 0);
         let mut t = 0;
         while t < terms.len() {
             if non_zero_in_block(&terms[t], universe, resolution, b) {
-                count += 1;
+                if first == usize::MAX {
+                    first = t;
+                }
+                last = t;
             }
             t += 1;
         }
-        if count > width {
-            width = count;
+        if first != usize::MAX && last - first + 1 > width {
+            width = last - first + 1;
         }
         b += 1;
     }
@@ -412,9 +418,10 @@ pub const fn centroid_width(terms: &[MembershipFn], universe: [f64; 2], resoluti
 
 /// A centroid's output partition laid out for generated controllers, computed at compile time
 /// (a `const fn`, with the kernel's own sample points and membership formulas) from
-/// piecewise-linear output terms: `B` blocks of [`CENTROID_LANES`] samples, per block the (at
-/// most `K`) terms non-zero in it with their memberships, and per term the blocks where it is
-/// non-zero. [`CentroidTable::centroid`] then sums only where a fired term can be non-zero.
+/// piecewise-linear output terms: `B` blocks of [`CENTROID_LANES`] samples, per block a run of
+/// `K` consecutive terms covering every term non-zero in it, with their memberships, and per
+/// term the blocks where it is non-zero. [`CentroidTable::centroid`] then sums only where a
+/// fired term can be non-zero, reading each block's strengths as one slice of the activation.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CentroidTable<const B: usize, const K: usize, const T: usize> {
     /// The output universe.
@@ -430,17 +437,18 @@ pub struct CentroidTable<const B: usize, const K: usize, const T: usize> {
 
 impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
     /// The table of `terms` over `universe` with `resolution` samples. `B` must be
-    /// [`centroid_blocks`] and `K` [`centroid_width`] of the same arguments (a block with more
-    /// non-zero terms keeps its first `K`). A `const fn` cannot evaluate a gaussian's `exp`: a
+    /// [`centroid_blocks`] and `K` [`centroid_width`] of the same arguments, and at most `T` (a
+    /// block whose non-zero terms span more than `K` keeps the first `K`). A `const fn` cannot
+    /// evaluate a gaussian's `exp`: a
     /// gaussian term gets its slots but zero memberships, so tables are for piecewise-linear
     /// terms only (the code generator builds them only for those).
     pub const fn new(terms: &[MembershipFn; T], universe: [f64; 2], resolution: u32) -> Self {
         let samples = if resolution == 0 { 1 } else { resolution };
-        let mut blocks = [([0; K], [[0.0; CENTROID_LANES]; K]); B];
+        let mut blocks = [(0, [[0.0; CENTROID_LANES]; K]); B];
         let mut support = [(B, 0); T];
         let mut b = 0;
         while b < B {
-            let mut slot = 0;
+            let mut first = T;
             let mut t = 0;
             while t < T {
                 if non_zero_in_block(&terms[t], universe, resolution, b) {
@@ -448,27 +456,34 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
                         support[t].0 = b;
                     }
                     support[t].1 = b + 1;
-                    if slot < K {
-                        blocks[b].0[slot] = t;
-                        let mut j = 0;
-                        while j < CENTROID_LANES {
-                            let i = b * CENTROID_LANES + j;
-                            if i < samples as usize {
-                                let x = centroid_point(universe, samples, i as u32);
-                                if let Some(degree) = terms[t].piecewise_degree(x) {
-                                    blocks[b].1[slot][j] = degree;
-                                }
-                            }
-                            j += 1;
-                        }
-                        slot += 1;
+                    if first == T {
+                        first = t;
                     }
                 }
                 t += 1;
             }
-            // Padding slots repeat the first term with zero memberships.
-            while slot > 0 && slot < K {
-                blocks[b].0[slot] = blocks[b].0[0];
+            // The run starts at the first non-zero term, moved back so that it ends within
+            // the terms (its extra slots hold the memberships of terms zero or not here).
+            if first > T - K {
+                first = T - K;
+            }
+            blocks[b].0 = first;
+            let mut slot = 0;
+            while slot < K {
+                let t = first + slot;
+                if non_zero_in_block(&terms[t], universe, resolution, b) {
+                    let mut j = 0;
+                    while j < CENTROID_LANES {
+                        let i = b * CENTROID_LANES + j;
+                        if i < samples as usize {
+                            let x = centroid_point(universe, samples, i as u32);
+                            if let Some(degree) = terms[t].piecewise_degree(x) {
+                                blocks[b].1[slot][j] = degree;
+                            }
+                        }
+                        j += 1;
+                    }
+                }
                 slot += 1;
             }
             b += 1;
@@ -490,6 +505,9 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
     /// membership is exactly zero and adds exactly zero to its lane (a lane starts at +0 and a
     /// rounded sum never turns it into −0), and a term that did not fire (strength 0) shapes to
     /// exactly 0 under min and product implication, so the block loop needs no branch per term.
+    /// Strengths and memberships are never negative or NaN (the callers return early on a NaN
+    /// input), so the aggregation can start from the first slot instead of from 0: the maximum
+    /// of non-negative numbers is the same bits either way.
     #[inline(always)]
     pub fn centroid(&self, activation: &[f64; T], implication: Implication) -> f64 {
         let (mut first, mut end) = (B, 0);
@@ -504,12 +522,16 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
         if let (Some(blocks), Some(points)) =
             (self.blocks.get(first..end), self.points.get(first..end))
         {
-            for ((terms, degrees), xs) in blocks.iter().zip(points) {
-                let strengths = terms.map(|t| activation.get(t).copied().unwrap_or(0.0));
+            for ((first, degrees), xs) in blocks.iter().zip(points) {
+                let Some(strengths) = activation.get(*first..).and_then(<[f64]>::first_chunk::<K>)
+                else {
+                    continue;
+                };
                 let mut membership = [0.0; CENTROID_LANES];
-                for (strength, row) in strengths.iter().zip(degrees) {
+                for (slot, (strength, row)) in strengths.iter().zip(degrees).enumerate() {
                     for (m, degree) in membership.iter_mut().zip(row) {
-                        *m = max(*m, implication.apply(*strength, *degree));
+                        let shaped = implication.apply(*strength, *degree);
+                        *m = if slot == 0 { shaped } else { max(*m, shaped) };
                     }
                 }
                 for (((moment, area), x), m) in
