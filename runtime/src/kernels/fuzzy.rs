@@ -171,12 +171,17 @@ pub struct FuzzySystem<'a> {
 }
 
 /// Affine map of `x` from `from` onto `to`; the identity (bit for bit) when `from == to`.
+///
+/// The slope `(to₁ − to₀) / (from₁ − from₀)` is one quotient of the two spans, so that with
+/// constant spans (every generated controller's) it folds to a constant at compile time and
+/// the map is a subtraction, a multiplication and an addition: no division waits at the end of
+/// each fuzzy system's centroid. The interpreter evaluates the same expression.
 #[inline]
 pub fn affine(x: f64, from: [f64; 2], to: [f64; 2]) -> f64 {
     if from == to {
         x
     } else {
-        to[0] + (x - from[0]) * (to[1] - to[0]) / (from[1] - from[0])
+        to[0] + (x - from[0]) * ((to[1] - to[0]) / (from[1] - from[0]))
     }
 }
 
