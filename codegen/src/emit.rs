@@ -21,7 +21,7 @@ const ROOT_RESERVED: &[&str] = &[
     "MembershipFn",
     "activate",
     "wheel_limit",
-    "chain_cell",
+    "chain_position",
     "fire",
     "math",
     "BICYCLE",

@@ -10,11 +10,14 @@
 //! grid exactly once — the generated `infer` does only the work that can be non-zero:
 //!
 //! 1. each input is scaled by the kernel's `scale_input` (same constants);
-//! 2. the crate-root `chain_cell` compares the scaled input with the inner term peaks and picks
-//!    the two adjacent terms that can be non-zero there (every other term is *exactly* 0 there,
-//!    by the chain conditions and the kernel's membership formulas), and only those two are
-//!    evaluated, by the kernel's `MembershipFn::degree`; a later system whose input has the
-//!    same range, universe and terms as an earlier one uses that system's constants;
+//! 2. the crate-root `chain_position` compares the scaled input with the inner term peaks and
+//!    finds the cell of the two adjacent terms that can be non-zero there (every other term is
+//!    *exactly* 0 there, by the chain conditions and the kernel's membership formulas), and the
+//!    input's cell function evaluates only those two, by the kernel's `MembershipFn::degree`,
+//!    in one match arm per cell that names its two constant terms (so the compiler folds each
+//!    term's shape and corners into its formula: a unit-width side divides by nothing); a later
+//!    system whose input has the same range, universe and terms as an earlier one uses that
+//!    system's constants and cell function;
 //! 3. only the (at most four) rules of those terms get a strength, by the kernel's `AndOp`;
 //! 4. the fired rules' strengths are aggregated per output term (max, as the kernel does);
 //! 5. the centroid reads a crate-root `CentroidTable` of the output partition, which the
@@ -200,7 +203,7 @@ pub fn grid(system: &FuzzySystem) -> Option<Grid> {
 pub struct Needs {
     /// The shared `activate` and `centroid` functions.
     pub centroid: bool,
-    /// The shared `chain_cell` function (every specialised system).
+    /// The shared `chain_position` function (every specialised system).
     pub chain: bool,
     /// Centroid tables, shared by every system with the same output universe,
     /// resolution and terms (the three Δk systems of Table 2 have one between them).
@@ -221,6 +224,7 @@ struct SharedInput {
     scaling: Ident,
     terms: Ident,
     peaks: Ident,
+    cell: Ident,
 }
 
 /// One crate-root table of centroid samples.
@@ -389,12 +393,14 @@ fn scaling_const(range: [f64; 2], universe: [f64; 2]) -> TokenStream {
     quote!(Scaling { range: #range, universe: #universe })
 }
 
-/// Per input: its `Scaling`, its terms and the inner peaks `chain_cell` splits them at.
+/// Per input: its `Scaling`, its terms, the inner peaks that split them into cells, and its
+/// cell function.
 struct InputItems {
     items: TokenStream,
     scaling: Ident,
     terms: Ident,
     peaks: Ident,
+    cell: Ident,
     /// The module of an earlier system whose items these are (then `items` is empty).
     owner: Option<(Ident, String)>,
 }
@@ -402,12 +408,12 @@ struct InputItems {
 impl InputItems {
     /// `(k, [μ_k, μ_(k+1)])` of the physical input `arg`, from inside the system's module.
     fn cell(&self, arg: &Ident) -> TokenStream {
-        let (scaling, terms, peaks) = (&self.scaling, &self.terms, &self.peaks);
+        let (scaling, cell) = (&self.scaling, &self.cell);
         let prefix = match &self.owner {
             Some((module, _)) => quote!(super::#module::),
             None => TokenStream::new(),
         };
-        quote!(super::chain_cell(scale_input(#arg, &#prefix #scaling), &#prefix #terms, &#prefix #peaks))
+        quote!(#prefix #cell(scale_input(#arg, &#prefix #scaling)))
     }
 }
 
@@ -426,6 +432,7 @@ fn input_items(
     );
     let terms = names.ident(&format!("{}_terms", input.name), Case::Screaming);
     let peaks = names.ident(&format!("{}_peaks", input.name), Case::Screaming);
+    let cell = names.ident(&format!("{}_cell", input.name), Case::Snake);
     let values = input.terms.iter().map(|t| membership_const(&t.membership));
     let n_terms = Literal::usize_unsuffixed(input.terms.len());
     let term_names = input
@@ -436,7 +443,7 @@ fn input_items(
         .join(" ");
     let terms_doc = format!(
         " The terms of input `{}`, in order: {term_names}. They form a chain split at their \
-         inner peaks (see `chain_cell`).",
+         inner peaks (see `chain_position`).",
         input.name
     );
     let peaks_doc = format!(
@@ -445,6 +452,7 @@ fn input_items(
         input.name
     );
     let n_peaks = Literal::usize_unsuffixed(boundaries.len());
+    let cell_fn = cell_function(&input.name, &cell, &terms, &peaks, boundaries.len());
     let boundaries = boundaries.iter().map(|&b| float(b));
     let items = quote! {
         #[doc = #scaling_doc]
@@ -453,13 +461,52 @@ fn input_items(
         pub const #terms: [MembershipFn; #n_terms] = [#(#values),*];
         #[doc = #peaks_doc]
         pub const #peaks: [f64; #n_peaks] = [#(#boundaries),*];
+        #cell_fn
     };
     InputItems {
         items,
         scaling,
         terms,
         peaks,
+        cell,
         owner: None,
+    }
+}
+
+/// The cell function of a chain input with `n_peaks` inner peaks (so `n_peaks + 2` terms):
+/// `(k, [μ_k(x), μ_(k+1)(x)])` for the cell `k` that `chain_position` finds, one match arm per
+/// cell naming its two terms. Each arm evaluates two constant terms with the kernel's
+/// `MembershipFn::degree`, so the compiler folds each term's shape and corners into its
+/// formula (a division by a unit width disappears) and the bits stay the kernel's.
+fn cell_function(
+    input: &str,
+    cell: &Ident,
+    terms: &Ident,
+    peaks: &Ident,
+    n_peaks: usize,
+) -> TokenStream {
+    let term_locals: Vec<Ident> = (0..n_peaks + 2).map(|j| format_ident!("t{}", j)).collect();
+    let arms = (0..=n_peaks).map(|k| {
+        let (index, first, second) = (
+            Literal::usize_unsuffixed(k),
+            &term_locals[k],
+            &term_locals[k + 1],
+        );
+        quote!(#index => (#index, [#first.degree(x), #second.degree(x)]),)
+    });
+    let doc = format!(
+        " The cell of input `{input}` at the scaled `x` and the memberships of its two terms: \
+         `(k, [μ_k(x), μ_(k+1)(x)])`, every other term being exactly zero there."
+    );
+    quote! {
+        #[doc = #doc]
+        pub fn #cell(x: f64) -> (usize, [f64; 2]) {
+            let [#(#term_locals),*] = #terms;
+            match super::chain_position(x, &#peaks) {
+                #(#arms)*
+                k => (k, [0.0, 0.0]),
+            }
+        }
     }
 }
 
@@ -482,6 +529,7 @@ fn shared_input_items(
             scaling: shared.scaling.clone(),
             terms: shared.terms.clone(),
             peaks: shared.peaks.clone(),
+            cell: shared.cell.clone(),
             owner: Some((shared.module.clone(), shared.name.clone())),
         };
     }
@@ -493,6 +541,7 @@ fn shared_input_items(
         scaling: items.scaling.clone(),
         terms: items.terms.clone(),
         peaks: items.peaks.clone(),
+        cell: items.cell.clone(),
     });
     items
 }
@@ -918,21 +967,15 @@ fn general(system: &FuzzySystem, args: &[Ident], names: &mut Namer) -> Result<To
     })
 }
 
-/// The crate-root cell function shared by every specialised system's inputs (see [`chain`]).
+/// The crate-root cell search shared by every specialised system's inputs (see [`chain`]).
 pub fn chain_support() -> TokenStream {
     quote! {
         /// The index `k` of the first of the two adjacent terms of a chain partition that can be
-        /// non-zero at the scaled input `x`, and their memberships `[μ_k(x), μ_(k+1)(x)]`:
-        /// cell `k` is `[p_k, p_(k+1))` of the inner peaks (the first extended to −∞, the last
-        /// to +∞), and every other term is exactly zero there.
-        fn chain_cell<const N: usize, const M: usize>(
-            x: f64,
-            terms: &[yawc_runtime::kernels::fuzzy::MembershipFn; N],
-            peaks: &[f64; M],
-        ) -> (usize, [f64; 2]) {
-            let k = peaks.iter().position(|p| x < *p).unwrap_or(M);
-            let degree = |j: usize| terms.get(j).map_or(0.0, |t| t.degree(x));
-            (k, [degree(k), degree(k + 1)])
+        /// non-zero at the scaled input `x`: cell `k` is `[p_k, p_(k+1))` of the inner peaks
+        /// (the first extended to −∞, the last to +∞), and every other term is exactly zero
+        /// there. Each input's cell function evaluates the two terms of its cell.
+        fn chain_position<const M: usize>(x: f64, peaks: &[f64; M]) -> usize {
+            peaks.iter().position(|p| x < *p).unwrap_or(M)
         }
     }
 }

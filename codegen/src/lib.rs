@@ -126,7 +126,7 @@
 //! blocks of four samples with no serial chain of additions; what is left is the shaping of
 //! the (up to three) terms of each block in the range of the fired terms. Generation time is
 //! mostly syn parsing and prettyplease printing, in proportion to the tokens emitted, which is
-//! why systems share centroid tables and input partitions and the `chain_cell` and `fire`
+//! why systems share centroid tables and input partitions and the `chain_position` and `fire`
 //! helpers, and why the centroid tables are a `const fn` call on the output terms rather than
 //! hundreds of literals.
 //! `benches/codegen.rs` measures the step next to the interpreter's on the same closed-loop
@@ -216,7 +216,8 @@ mod tests {
             "pub const MASS: f64 = 1411.0;",
             "impl yawc_runtime::Controller for Controller",
             "pub mod correction",
-            "fn chain_cell<const N: usize, const M: usize>(",
+            "fn chain_position<const M: usize>(x: f64, peaks: &[f64; M]) -> usize {",
+            "pub fn stability_cell(x: f64) -> (usize, [f64; 2]) {",
             "pub const STABILITY_TERMS: [MembershipFn; 7] = [",
             "const DKP_OUT_CENTROID: CentroidTable<25, 3, 7> = CentroidTable::new(",
         ] {
