@@ -125,8 +125,9 @@ fn effectiveness() -> TokenStream {
 }
 
 /// An expression of type `Option<([f64; 4], f64)>`: the torques and `‖B u − v‖` of a good
-/// allocation (a labelled block, so an ill-formed problem can leave it early), `None` when the problem is ill formed or the torques are not finite (the
-/// interpreter's rule; the caller then takes the safe fallback). Updates `next`'s solver state.
+/// allocation (a labelled block, so an ill-formed problem can leave it early), `None` when the
+/// problem is ill formed or the torques are not finite (the interpreter's rule; the caller then
+/// takes the safe fallback). Updates the solver state's copy `next_allocator`.
 pub fn allocation_stage(allocation: &Allocation, env: &Env<'_>) -> TokenStream {
     let effectiveness = effectiveness();
     let solve = match allocation {
@@ -173,7 +174,7 @@ fn optimal_solve(optimal: &OptimalAllocation, env: &Env<'_>) -> TokenStream {
         };
         let upper = [#(#limits),*];
         let lower = [-upper[0], -upper[1], -upper[2], -upper[3]];
-        let psi = workload_weights(WEIGHTS, &next.previous_torque, &wheels, WHEEL_RADIUS);
+        let psi = workload_weights(WEIGHTS, &self.previous_torque, &wheels, WHEEL_RADIUS);
         let cost = cost_weights(&psi, &wheels, WHEEL_RADIUS, FRICTION_IN_COST);
         let problem = Problem {
             effectiveness,
@@ -184,7 +185,7 @@ fn optimal_solve(optimal: &OptimalAllocation, env: &Env<'_>) -> TokenStream {
             lower,
             upper,
         };
-        let Some(solution) = try_solve_active_set(&problem, &mut next.allocator, #max_iterations) else {
+        let Some(solution) = try_solve_active_set(&problem, &mut next_allocator, #max_iterations) else {
             break 'allocation None;
         };
         let torque = solution.torque;

@@ -64,10 +64,13 @@ fn sensors_finite_fn() -> TokenStream {
 
 /// The controller struct, its constructor and the `Controller` impl.
 ///
-/// `step` follows `yawc_runtime::interp` (its module docs are the recipe): it works on a copy
-/// `next` of the state, computes the stages in order, decides whether the step is *good*
-/// (finite positive `dt`, finite sensors and intermediates, a well-formed allocation with
-/// finite torques), and only then commits `next`; otherwise it returns the safe fallback.
+/// `step` follows `yawc_runtime::interp` (its module docs are the recipe): it works on copies
+/// `next_<field>` of the state it updates, computes the stages in order, decides whether the
+/// step is *good* (finite positive `dt`, finite sensors and intermediates, a well-formed
+/// allocation with finite torques), and only then commits them; otherwise it returns the safe
+/// fallback. The copies are per field, not of the whole struct: a whole-struct copy in and out
+/// is a `memcpy` call each way on most targets, and copying the updated fields back out of
+/// it stalls on store forwarding.
 pub fn controller(
     strategy: &Strategy,
     systems: &[Emitted],
@@ -86,9 +89,10 @@ pub fn controller(
         .map(|n| format_ident!("{}", n))
         .collect();
 
+    // The state fields `step` updates, each through its copy `next_<field>`.
+    let mut state: Vec<Ident> = Vec::new();
     let road_mu = expr(&strategy.road_mu, &env);
     let mut body = quote! {
-        let mut next = *self;
         let inputs_finite = dt.is_finite() && dt > 0.0 && sensors_finite(sensors);
         let mu = #road_mu;
     };
@@ -101,8 +105,9 @@ pub fn controller(
                 speed: Pid,
             });
             init.extend(quote!(speed: Pid::new(),));
+            state.push(format_ident!("speed"));
             body.extend(quote! {
-                let fx_des = next.speed.step(&SPEED_GAINS, #error, dt);
+                let fx_des = next_speed.step(&SPEED_GAINS, #error, dt);
             });
         }
         None => body.extend(quote! {
@@ -137,16 +142,20 @@ pub fn controller(
                 yaw_error_filter: DerivativeFilter::new(),
                 yaw_integrator: Integrator::new(),
             });
+            state.extend([
+                format_ident!("yaw_error_filter"),
+                format_ident!("yaw_integrator"),
+            ]);
             body.extend(quote! {
                 let correction = #correction;
                 let yaw_rate_nominal = correction * sensors.yaw_rate;
                 let yaw_error = #error;
-                let yaw_error_rate = next.yaw_error_filter.update(yaw_error, dt, YAW_GAINS.derivative_filter);
+                let yaw_error_rate = next_yaw_error_filter.update(yaw_error, dt, YAW_GAINS.derivative_filter);
                 let delta_kp = #dkp;
                 let delta_ki = #dki;
                 let delta_kd = #dkd;
                 let (kp, ki, kd) = tuned_gains(&YAW_GAINS, delta_kp, delta_ki, delta_kd);
-                let integral = next.yaw_integrator.update(yaw_error, dt, YAW_GAINS.integrator_limit);
+                let integral = next_yaw_integrator.update(yaw_error, dt, YAW_GAINS.integrator_limit);
                 let mz_des = pid_output(kp, ki, kd, yaw_error, integral, yaw_error_rate, YAW_GAINS.output_limit);
             });
             checked.extend(
@@ -185,22 +194,24 @@ pub fn controller(
                 allocator: ActiveSetState::new(),
                 previous_torque: [0.0; 4],
             });
+            state.push(format_ident!("allocator"));
             true
         }
     };
     let allocation = allocation_stage(&strategy.allocation, &env);
     let commit_torque = if uses_previous_torque {
-        quote!(next.previous_torque = torque;)
+        quote!(self.previous_torque = torque;)
     } else {
         TokenStream::new()
     };
+    let next_state: Vec<Ident> = state.iter().map(|f| format_ident!("next_{}", f)).collect();
     body.extend(quote! {
         let good = inputs_finite #(&& #checked.is_finite())*;
         let allocation = if good { #allocation } else { None };
         match allocation {
             Some((torque, allocation_residual)) => {
                 #commit_torque
-                *self = next;
+                #(self.#state = #next_state;)*
                 Command {
                     torque,
                     mu,
@@ -279,6 +290,7 @@ pub fn controller(
             /// and returns finite torques within the motor envelope on the fallback path.
             #step_attrs
             fn step(&mut self, sensors: &Sensors, dt: f64) -> Command {
+                #(let mut #next_state = self.#state;)*
                 #body
             }
         }
