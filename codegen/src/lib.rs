@@ -124,7 +124,7 @@
 //! `atan` take most of the rest. The centroid sums are taken in the kernel's fixed lane order
 //! (`CENTROID_LANES` partial sums, see `yawc_runtime::kernels::fuzzy`), so the loop works on
 //! blocks of four samples with no serial chain of additions; what is left is the shaping of
-//! the (up to three) terms of each block in the range of the fired terms. Generation time is
+//! the two terms of each block in the range of the fired terms (three around a peak). Generation time is
 //! mostly syn parsing and prettyplease printing, in proportion to the tokens emitted, which is
 //! why systems share centroid tables and input partitions and the `chain_position` and `fire`
 //! helpers, and why the centroid tables are a `const fn` call on the output terms rather than

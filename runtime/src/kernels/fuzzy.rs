@@ -353,10 +353,11 @@ pub fn combine_lanes(lanes: &[f64; CENTROID_LANES]) -> f64 {
 }
 
 /// One block of [`CENTROID_LANES`] consecutive centroid samples of a [`CentroidTable`]: the
-/// first of the `K` consecutive output terms it covers, and those terms' memberships at each
-/// sample point (every term non-zero in the block is among them; a covered term that is zero
-/// there has zero memberships).
-pub type CentroidBlock<const K: usize> = (usize, [[f64; CENTROID_LANES]; K]);
+/// first of the `K` consecutive output terms it covers, how many of them it needs (up to the
+/// last one non-zero in the block, at least 1), and those terms' memberships at each sample
+/// point (every term non-zero in the block is among them; a covered term that is zero there has
+/// zero memberships).
+pub type CentroidBlock<const K: usize> = (usize, usize, [[f64; CENTROID_LANES]; K]);
 
 /// Number of [`CENTROID_LANES`]-sample blocks of a centroid with `resolution` samples (0
 /// counts as 1, as in [`evaluate`]).
@@ -449,7 +450,7 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
     /// terms only (the code generator builds them only for those).
     pub const fn new(terms: &[MembershipFn; T], universe: [f64; 2], resolution: u32) -> Self {
         let samples = if resolution == 0 { 1 } else { resolution };
-        let mut blocks = [(0, [[0.0; CENTROID_LANES]; K]); B];
+        let mut blocks = [(0, 1, [[0.0; CENTROID_LANES]; K]); B];
         let mut support = [(B, 0); T];
         let mut b = 0;
         while b < B {
@@ -477,13 +478,14 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
             while slot < K {
                 let t = first + slot;
                 if non_zero_in_block(&terms[t], universe, resolution, b) {
+                    blocks[b].1 = slot + 1;
                     let mut j = 0;
                     while j < CENTROID_LANES {
                         let i = b * CENTROID_LANES + j;
                         if i < samples as usize {
                             let x = centroid_point(universe, samples, i as u32);
                             if let Some(degree) = terms[t].piecewise_degree(x) {
-                                blocks[b].1[slot][j] = degree;
+                                blocks[b].2[slot][j] = degree;
                             }
                         }
                         j += 1;
@@ -512,7 +514,9 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
     /// exactly 0 under min and product implication, so the block loop needs no branch per term.
     /// Strengths and memberships are never negative or NaN (the callers return early on a NaN
     /// input), so the aggregation can start from the first slot instead of from 0: the maximum
-    /// of non-negative numbers is the same bits either way.
+    /// of non-negative numbers is the same bits either way. A block shapes the slots past
+    /// [`ALWAYS_SHAPED`] only when it needs them (its width): in a uniform partition of
+    /// triangles only the blocks around a peak need a third term.
     #[inline(always)]
     pub fn centroid(&self, activation: &[f64; T], implication: Implication) -> f64 {
         let (mut first, mut end) = (B, 0);
@@ -527,13 +531,17 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
         if let (Some(blocks), Some(points)) =
             (self.blocks.get(first..end), self.points.get(first..end))
         {
-            for ((first, degrees), xs) in blocks.iter().zip(points) {
+            for ((first, width, degrees), xs) in blocks.iter().zip(points) {
                 let Some(strengths) = activation.get(*first..).and_then(<[f64]>::first_chunk::<K>)
                 else {
                     continue;
                 };
                 let mut membership = [0.0; CENTROID_LANES];
                 for (slot, (strength, row)) in strengths.iter().zip(degrees).enumerate() {
+                    // Past the block's width every membership is zero: nothing to shape.
+                    if slot >= ALWAYS_SHAPED && slot >= *width {
+                        break;
+                    }
                     for (m, degree) in membership.iter_mut().zip(row) {
                         let shaped = implication.apply(*strength, *degree);
                         *m = if slot == 0 { shaped } else { max(*m, shaped) };
@@ -550,6 +558,10 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
         centroid_of_lanes(&moment, &area, self.universe)
     }
 }
+
+/// The slots of a [`CentroidBlock`] that [`CentroidTable::centroid`] shapes in every block,
+/// without looking at its width (a branch per slot costs more than two slots' arithmetic).
+pub const ALWAYS_SHAPED: usize = 2;
 
 /// Midpoint-rule centroid of the aggregated output set over `universe`, summed in the order of
 /// [`CENTROID_LANES`].
