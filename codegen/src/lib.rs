@@ -117,18 +117,21 @@
 //!
 //! # Where the time goes
 //!
-//! A generated step of `adaptive` spends over half of its time in the four fuzzy systems (most
-//! of it in their 100-sample centroids) and about a tenth in the active-set solve (the
-//! runtime's fixed-size kernel, one 2 × 2 system per iteration, shared with the interpreter,
-//! whose arithmetic the generated code may not reorder); the four friction bounds with their
-//! `atan` take most of the rest. The centroid sums are taken in the kernel's fixed lane order
-//! (`CENTROID_LANES` partial sums, see `yawc_runtime::kernels::fuzzy`), so the loop works on
-//! blocks of four samples with no serial chain of additions; what is left is the shaping of
-//! the two terms of each block in the range of the fired terms (three around a peak). Generation time is
-//! mostly syn parsing and prettyplease printing, in proportion to the tokens emitted, which is
-//! why systems share centroid tables and input partitions and the `chain_position` and `fire`
-//! helpers, and why the centroid tables are a `const fn` call on the output terms rather than
-//! hundreds of literals.
+//! A generated step of `adaptive` (about 0.4 µs) spends over half of its time in the four
+//! fuzzy systems, most of it in their 100-sample centroids; about an eighth in the active-set
+//! solve (the runtime's fixed-size kernel, one 2 × 2 system per iteration, shared with the
+//! interpreter, whose arithmetic the generated code may not reorder); about a ninth in the
+//! four friction bounds with their `atan`; the rest in the step itself. The centroid sums are
+//! taken in the kernel's fixed lane order (`CENTROID_LANES` partial sums, see
+//! `yawc_runtime::kernels::fuzzy`), so the loop works on blocks of four samples with no serial
+//! chain of additions; what is left is the shaping of the two terms of each block in the range
+//! of the fired terms (three around a peak). The input memberships cost little: each cell's
+//! two terms are constants the compiler folds into their formulas.
+//!
+//! Generation time is mostly syn parsing and prettyplease printing (and their allocations), in
+//! proportion to the tokens emitted, which is why systems share centroid tables, input
+//! partitions and cell functions and the `chain_position` and `fire` helpers, and why the
+//! centroid tables are a `const fn` call on the output terms rather than hundreds of literals.
 //! `benches/codegen.rs` measures the step next to the interpreter's on the same closed-loop
 //! sensor trace, and the text-to-Rust time.
 //!
