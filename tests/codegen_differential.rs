@@ -93,11 +93,7 @@ fn every_strategy_matches_the_interpreter_on_every_scenario() {
 
 #[test]
 fn every_strategy_matches_the_interpreter_on_random_sensor_sequences() {
-    let sources = strategy_sources()
-        .into_iter()
-        .chain(ablation_sources())
-        .chain(fixture_sources());
-    for (file, source) in sources {
+    for (file, source) in compiled_sources() {
         for seed in 0..8u64 {
             let (mut interpreter, mut generated) = pair(&source);
             let mut rng = Rng(0xd1ff_0000 + seed);

@@ -7,7 +7,7 @@
 
 mod codegen_support;
 
-use codegen_support::{ablation_sources, fixture_sources, strategy_sources};
+use codegen_support::{compiled_sources, strategy_sources};
 
 fn generate(source: &str) -> String {
     let (strategy, checked) = yawc_dsl::check(source).expect("shipped strategies check");
@@ -48,11 +48,7 @@ fn generated_lib_rs_of_every_codegen_fixture() {
 
 #[test]
 fn codegen_is_deterministic() {
-    let sources = strategy_sources()
-        .into_iter()
-        .chain(ablation_sources())
-        .chain(fixture_sources());
-    for (file, source) in sources {
+    for (file, source) in compiled_sources() {
         let first = generate(&source);
         let second = generate(&source.clone());
         assert!(first == second, "{file}: two runs gave different bytes");

@@ -29,9 +29,9 @@
 //!    block the run of consecutive terms from the first to the last that is non-zero
 //!    somewhere in it (three for a uniform partition; the block's strengths are then one
 //!    slice of the activation, with no per-term index), and per term the blocks where it is
-//!    non-zero. `CentroidTable::centroid` sums only over
-//!    the blocks between the first and the last where a fired term is non-zero and combines the
-//!    lanes with the kernel's `combine_lanes`. Within a block the lanes are independent, so the
+//!    non-zero. `CentroidTable::centroid` sums only over the blocks between the first and the
+//!    last where a fired term is non-zero and combines the lanes with the kernel's
+//!    `combine_lanes`. Within a block the lanes are independent, so the
 //!    loop has no serial chain of additions beyond the one per lane that the kernel has too.
 //!    (A `const fn` cannot evaluate a gaussian's `exp`, so a centroid system with a gaussian
 //!    output term takes the general path below.)
@@ -222,8 +222,6 @@ struct SharedInput {
     module: Ident,
     name: String,
     scaling: Ident,
-    terms: Ident,
-    peaks: Ident,
     cell: Ident,
 }
 
@@ -393,13 +391,11 @@ fn scaling_const(range: [f64; 2], universe: [f64; 2]) -> TokenStream {
     quote!(Scaling { range: #range, universe: #universe })
 }
 
-/// Per input: its `Scaling`, its terms, the inner peaks that split them into cells, and its
-/// cell function.
+/// Per input: its items (`Scaling`, terms, inner peaks and cell function), and the names a
+/// system calls: the scaling and the cell function.
 struct InputItems {
     items: TokenStream,
     scaling: Ident,
-    terms: Ident,
-    peaks: Ident,
     cell: Ident,
     /// The module of an earlier system whose items these are (then `items` is empty).
     owner: Option<(Ident, String)>,
@@ -466,8 +462,6 @@ fn input_items(
     InputItems {
         items,
         scaling,
-        terms,
-        peaks,
         cell,
         owner: None,
     }
@@ -527,8 +521,6 @@ fn shared_input_items(
         return InputItems {
             items: TokenStream::new(),
             scaling: shared.scaling.clone(),
-            terms: shared.terms.clone(),
-            peaks: shared.peaks.clone(),
             cell: shared.cell.clone(),
             owner: Some((shared.module.clone(), shared.name.clone())),
         };
@@ -539,8 +531,6 @@ fn shared_input_items(
         module: module.clone(),
         name: input.name.clone(),
         scaling: items.scaling.clone(),
-        terms: items.terms.clone(),
-        peaks: items.peaks.clone(),
         cell: items.cell.clone(),
     });
     items

@@ -68,9 +68,9 @@ fn sensors_finite_fn() -> TokenStream {
 /// `next_<field>` of the state it updates, computes the stages in order, decides whether the
 /// step is *good* (finite positive `dt`, finite sensors and intermediates, a well-formed
 /// allocation with finite torques), and only then commits them; otherwise it returns the safe
-/// fallback. The copies are per field, not of the whole struct: a whole-struct copy in and out
-/// is a `memcpy` call each way on most targets, and copying the updated fields back out of
-/// it stalls on store forwarding.
+/// fallback. The copies are per field, not of the whole struct: for `adaptive`'s 136-byte state
+/// a whole-struct copy in and out compiled to a `memcpy` call each way (x86-64), and copying
+/// the fields just written back out of it stalls on store forwarding.
 pub fn controller(
     strategy: &Strategy,
     systems: &[Emitted],

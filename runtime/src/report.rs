@@ -4,8 +4,8 @@
 //! `report.json` and the SVG plots of the paper's Figs 5 and 7 into one directory. A run whose
 //! strategy equals an [`Entry`] with a compiled controller uses that generated controller;
 //! every other run, the [`Interpreter`] (the two are bit-identical). Every number in the
-//! report is measured in that run; the text around the tables
-//! states which strategy is better only by comparing those numbers.
+//! report is measured in that run; the text around the tables states which strategy is better
+//! only by comparing those numbers.
 //!
 //! Strategies are graded against two references computed from the plant's own parameters (see
 //! [`crate::sim::metrics`]): the paper's μ-limited 2-DOF values (eqs 4–6 with the true μ) and the

@@ -1,6 +1,5 @@
 //! Shared helpers of the code generator's integration tests: strategy, ablation and fixture
-//! sources, a seeded
-//! generator of sensor vectors, and bit-exact command comparison.
+//! sources, a seeded generator of sensor vectors, and bit-exact command comparison.
 
 #![allow(dead_code)]
 
@@ -23,6 +22,15 @@ pub fn strategy_sources() -> Vec<(String, String)> {
 /// Every `strategies/ablation/*.yaw` (the report's ablation variants), sorted, with its text.
 pub fn ablation_sources() -> Vec<(String, String)> {
     yaw_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("strategies/ablation"))
+}
+
+/// Every text compiled into `yawc-strategies`: the strategies, the ablation variants and the
+/// code generator's fixtures, in that order.
+pub fn compiled_sources() -> Vec<(String, String)> {
+    let mut sources = strategy_sources();
+    sources.extend(ablation_sources());
+    sources.extend(fixture_sources());
+    sources
 }
 
 /// The code generator's fixtures `codegen/tests/fixtures/*.yaw`, sorted, with their text.

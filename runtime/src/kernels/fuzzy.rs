@@ -445,9 +445,9 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
     /// The table of `terms` over `universe` with `resolution` samples. `B` must be
     /// [`centroid_blocks`] and `K` [`centroid_width`] of the same arguments, and at most `T` (a
     /// block whose non-zero terms span more than `K` keeps the first `K`). A `const fn` cannot
-    /// evaluate a gaussian's `exp`: a
-    /// gaussian term gets its slots but zero memberships, so tables are for piecewise-linear
-    /// terms only (the code generator builds them only for those).
+    /// evaluate a gaussian's `exp`: a gaussian term gets its slots but zero memberships, so
+    /// tables are for piecewise-linear terms only (the code generator builds them only for
+    /// those).
     pub const fn new(terms: &[MembershipFn; T], universe: [f64; 2], resolution: u32) -> Self {
         let samples = if resolution == 0 { 1 } else { resolution };
         let mut blocks = [(0, 1, [[0.0; CENTROID_LANES]; K]); B];
