@@ -9,6 +9,8 @@
 //! commands exactly; a controller left running over the trace again and again would drift into
 //! states the car never sees (wound-up integrators, bounds that bind every step). Divide the
 //! medians by 1000 for the time per step, and the two by each other for the speed ratio.
+//! `adaptive_parts_x1000/fuzzy_systems` times the generated step's four fuzzy systems alone on
+//! the same window, the share of the step their sampled centroids take.
 
 use std::path::Path;
 
@@ -97,6 +99,40 @@ fn steps(c: &mut Criterion) {
             },
             BatchSize::PerIteration,
         )
+    });
+    group.finish();
+    fuzzy_share(c, &prefix, &trace);
+}
+
+/// The four fuzzy systems of `adaptive` alone, on the inputs the closed loop gives them over
+/// the measured window: how much of the generated step they take. The stability index and μ
+/// are computed as the step computes them; the yaw error is rebuilt from each step's command
+/// (`γ_des − K γ`, the step's own arithmetic), and its rate is a plain difference quotient
+/// rather than the controller's filtered derivative, which visits the same cells.
+fn fuzzy_share(c: &mut Criterion, prefix: &[Sensors], trace: &[Sensors]) {
+    use yawc_strategies::adaptive as generated;
+    let mut controller = run_up(generated::Controller::new(), prefix);
+    let mut inputs = Vec::with_capacity(trace.len());
+    let mut previous_error = None;
+    for sensors in trace {
+        let command = controller.step(sensors, 0.001);
+        let mu = (sensors.mu[0] + sensors.mu[1] + sensors.mu[2] + sensors.mu[3]) / 4.0;
+        let stability = sensors.beta + generated::b1(mu)[0] * sensors.beta_dot;
+        let error = command.yaw_rate_des - command.correction * sensors.yaw_rate;
+        let rate = previous_error.map_or(0.0, |previous| (error - previous) / 0.001);
+        previous_error = Some(error);
+        inputs.push((stability, mu, error, rate));
+    }
+    let mut group = c.benchmark_group("adaptive_parts_x1000");
+    group.bench_function("fuzzy_systems", |b| {
+        b.iter(|| {
+            for &(stability, mu, error, rate) in &inputs {
+                black_box(generated::correction::infer(black_box(stability), mu));
+                black_box(generated::dkp::infer(black_box(error), rate));
+                black_box(generated::dki::infer(black_box(error), rate));
+                black_box(generated::dkd::infer(black_box(error), rate));
+            }
+        })
     });
     group.finish();
 }
