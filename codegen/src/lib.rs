@@ -117,8 +117,9 @@
 //!
 //! # Where the time goes
 //!
-//! A generated step of `adaptive` (about 0.4 µs) spends over half of its time in the four
-//! fuzzy systems, most of it in their 100-sample centroids; about an eighth in the active-set
+//! A generated step of `adaptive` (about 0.4 µs) spends about half of its time in the four
+//! fuzzy systems (the bench's `adaptive_parts_x1000/fuzzy_systems`: 0.20 µs of 0.39 µs in one
+//! run), most of it in their 100-sample centroids; about an eighth in the active-set
 //! solve (the runtime's fixed-size kernel, one 2 × 2 system per iteration, shared with the
 //! interpreter, whose arithmetic the generated code may not reorder); about a ninth in the
 //! four friction bounds with their `atan`; the rest in the step itself. The centroid sums are
