@@ -1,50 +1,15 @@
 //! The generated `step` allocates nothing: checked with a counting global allocator.
 //!
-//! The counter is per thread, so the test harness's own threads (output capture, timers)
-//! cannot make the count flaky; the file still holds a single test.
+//! The counter is per thread (`runtime/tests/counting_alloc`), so the test harness's own
+//! threads cannot make the count flaky; the file still holds a single test.
 
 mod codegen_support;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+#[path = "../runtime/tests/counting_alloc/mod.rs"]
+mod counting_alloc;
 
 use codegen_support::{random_dt, random_sensors, Rng};
+use counting_alloc::allocations;
 use yawc_runtime::{Controller, Sensors};
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread (const-initialised, no destructor: reading it never
-    /// allocates).
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count_one() {
-    // During thread teardown the slot may be gone; such allocations are not the test's.
-    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-// SAFETY: forwards every call to the system allocator unchanged; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count_one();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count_one();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 /// Allocations made by 4000 steps of `controller` on random (partly corrupted) sensors; the
 /// inputs are drawn before counting starts.
@@ -83,7 +48,7 @@ fn generated_step_does_not_allocate() {
     );
     // The counter works: a boxed controller allocates once.
     let before = allocations();
-    let boxed = Box::new(yawc_strategies::adaptive::Controller::new());
+    let boxed = std::hint::black_box(Box::new(yawc_strategies::adaptive::Controller::new()));
     let after = allocations();
     drop(boxed);
     assert_eq!(after - before, 1);

@@ -1,38 +1,15 @@
 //! `Interpreter::step` allocates nothing: checked with a counting global allocator.
 //!
-//! This file holds a single test so no other test allocates concurrently.
+//! The counter is per thread (`counting_alloc`); the file still holds a single test.
 
+mod counting_alloc;
 mod interp_support;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
+use counting_alloc::allocations;
 use interp_support::*;
 use yawc_dsl::ir::{Defuzzifier, Solver};
 use yawc_runtime::interp::Interpreter;
 use yawc_runtime::Controller;
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards every call to the system allocator unchanged; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn step_does_not_allocate() {
@@ -46,19 +23,19 @@ fn step_does_not_allocate() {
     for strategy in &strategies {
         let mut controller = Interpreter::new(strategy);
         let sensors = cornering_sensors();
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = allocations();
         let mut torque = 0.0;
         for k in 0..200 {
             let s = if k == 100 { &glitch } else { &sensors };
             torque += controller.step(s, 0.001).torque[0];
         }
         controller.reset();
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = allocations();
         assert!(torque.is_finite());
         assert_eq!(after - before, 0, "{} allocated", strategy.name);
     }
     // The counter works: a Vec allocates.
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    let v: Vec<u8> = Vec::with_capacity(16);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before && v.capacity() >= 16);
+    let before = allocations();
+    let v: Vec<u8> = std::hint::black_box(Vec::with_capacity(16));
+    assert!(allocations() > before && v.capacity() >= 16);
 }
