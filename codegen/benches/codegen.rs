@@ -10,7 +10,7 @@
 //! states the car never sees (wound-up integrators, bounds that bind every step). Divide the
 //! medians by 1000 for the time per step, and the two by each other for the speed ratio.
 //! `adaptive_parts_x1000/fuzzy_systems` times the generated step's four fuzzy systems alone on
-//! the same window, the share of the step their sampled centroids take.
+//! the same window (input cells, rule firing and centroids): the share of the step they take.
 
 use std::path::Path;
 

@@ -32,4 +32,8 @@ fn stepping_does_not_allocate() {
         );
         assert!(metrics.duration > 5.0);
     }
+    // The counter works: a Vec allocates.
+    let before = allocations();
+    let v: Vec<u8> = std::hint::black_box(Vec::with_capacity(16));
+    assert!(allocations() > before && v.capacity() >= 16);
 }
