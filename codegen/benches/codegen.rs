@@ -11,6 +11,7 @@
 //! medians by 1000 for the time per step, and the two by each other for the speed ratio.
 //! `adaptive_parts_x1000/fuzzy_systems` times the generated step's four fuzzy systems alone on
 //! the same window (input cells, rule firing and centroids): the share of the step they take.
+//! `adaptive_text_to_formatted_rust_parts` splits the generator's time the same way.
 
 use std::path::Path;
 
@@ -147,5 +148,27 @@ fn generation(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, steps, generation);
+/// The stages of [`generation`] that can be timed from outside the crate: parse + check of the
+/// text, and syn's parse and prettyplease's printing of the generated file. The generator
+/// parses its own token stream rather than text, so `syn_parse` (lexing + parsing the printed
+/// file) is an upper bound on its share; what the three leave is the emitter's `quote!` work.
+fn generation_parts(c: &mut Criterion) {
+    let source = adaptive_source();
+    let (strategy, checked) = yawc_dsl::check(&source).expect("checks");
+    let text = yawc_codegen::generate(&strategy, &checked).expect("generates");
+    let file = syn::parse_file(&text).expect("generated code parses");
+    let mut group = c.benchmark_group("adaptive_text_to_formatted_rust_parts");
+    group.bench_function("check", |b| {
+        b.iter(|| black_box(yawc_dsl::check(black_box(&source)).expect("checks")))
+    });
+    group.bench_function("syn_parse", |b| {
+        b.iter(|| black_box(syn::parse_file(black_box(&text)).expect("parses")))
+    });
+    group.bench_function("prettyplease", |b| {
+        b.iter(|| black_box(prettyplease::unparse(black_box(&file))))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, steps, generation, generation_parts);
 criterion_main!(benches);

@@ -130,7 +130,10 @@
 //! two terms are constants the compiler folds into their formulas.
 //!
 //! Generation time is mostly syn parsing and prettyplease printing (and their allocations), in
-//! proportion to the tokens emitted, which is why systems share centroid tables, input
+//! proportion to the tokens emitted (the bench's `adaptive_text_to_formatted_rust_parts`, one
+//! run on a 2.0 GHz host: of 16.5 ms from text to formatted Rust, parse + check 1.6 ms, syn's
+//! parse of the printed file 12.3 ms, an upper bound on the generator's own parse of its
+//! tokens, and prettyplease 1.8 ms), which is why systems share centroid tables, input
 //! partitions and cell functions and the `chain_position` and `fire` helpers, and why the
 //! centroid tables are a `const fn` call on the output terms rather than hundreds of literals.
 //! `benches/codegen.rs` measures the step next to the interpreter's on the same closed-loop
