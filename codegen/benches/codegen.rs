@@ -151,7 +151,8 @@ fn generation(c: &mut Criterion) {
 /// The stages of [`generation`] that can be timed from outside the crate: parse + check of the
 /// text, and syn's parse and prettyplease's printing of the generated file. The generator
 /// parses its own token stream rather than text, so `syn_parse` (lexing + parsing the printed
-/// file) is an upper bound on its share; what the three leave is the emitter's `quote!` work.
+/// file) is an upper bound on its share, and what the three leave of the whole is a lower bound
+/// on the emitter's `quote!` work.
 fn generation_parts(c: &mut Criterion) {
     let source = adaptive_source();
     let (strategy, checked) = yawc_dsl::check(&source).expect("checks");
