@@ -11,7 +11,9 @@
 //! medians by 1000 for the time per step, and the two by each other for the speed ratio.
 //! `adaptive_parts_x1000/fuzzy_systems` times the generated step's four fuzzy systems alone on
 //! the same window (input cells, rule firing and centroids): the share of the step they take.
-//! `adaptive_text_to_formatted_rust_parts` splits the generator's time the same way.
+//! `adaptive_text_to_formatted_rust_parts` splits the generator's time the same way. After the
+//! step group the bench prints the ratio measured in back-to-back pairs of windows as well
+//! (`adaptive_step_paired_x1000`), which a slow drift of the host's speed cannot move.
 
 use std::path::Path;
 
@@ -103,6 +105,60 @@ fn steps(c: &mut Criterion) {
     });
     group.finish();
     fuzzy_share(c, &prefix, &trace);
+    paired_ratio(&strategy, generated_start, &prefix, &trace);
+}
+
+/// Rounds of [`paired_ratio`].
+const PAIRED_ROUNDS: usize = 61;
+
+/// The speed ratio measured in pairs: each round times one measured window of each controller
+/// back to back (which goes first alternates), from the same closed-loop start as
+/// `adaptive_step_x1000`, and the ratio of the two times is taken within the round. The host's
+/// speed drifts over the seconds criterion spends on one benchmark before the next, which moves
+/// the ratio of two medians; a drift that slow is the same for both halves of a round. Prints
+/// the median ratio over the rounds and its quartiles.
+fn paired_ratio(
+    strategy: &yawc_dsl::ir::Strategy,
+    generated_start: yawc_strategies::adaptive::Controller,
+    prefix: &[Sensors],
+    trace: &[Sensors],
+) {
+    /// Seconds to step `controller` through `trace`.
+    fn window<C: Controller>(controller: &mut C, trace: &[Sensors]) -> f64 {
+        let start = std::time::Instant::now();
+        for sensors in trace {
+            black_box(controller.step(black_box(sensors), 0.001));
+        }
+        start.elapsed().as_secs_f64()
+    }
+    // The interpreter is not `Copy`: every round gets its own fresh run-up, made beforehand.
+    let interpreters: Vec<Interpreter> = (0..PAIRED_ROUNDS)
+        .map(|_| run_up(Interpreter::new(strategy), prefix))
+        .collect();
+    let mut ratios: Vec<f64> = interpreters
+        .into_iter()
+        .enumerate()
+        .map(|(round, mut interpreter)| {
+            let mut generated = generated_start;
+            let (generated_time, interpreter_time) = if round % 2 == 0 {
+                let g = window(&mut generated, trace);
+                (g, window(&mut interpreter, trace))
+            } else {
+                let i = window(&mut interpreter, trace);
+                (window(&mut generated, trace), i)
+            };
+            interpreter_time / generated_time
+        })
+        .collect();
+    ratios.sort_by(f64::total_cmp);
+    let quantile = |q: f64| ratios[((ratios.len() - 1) as f64 * q).round() as usize];
+    println!(
+        "adaptive_step_paired_x1000: interpreter / generated {:.1}x median over {PAIRED_ROUNDS} \
+         paired rounds (quartiles {:.1}x-{:.1}x)",
+        quantile(0.5),
+        quantile(0.25),
+        quantile(0.75),
+    );
 }
 
 /// The four fuzzy systems of `adaptive` alone, on the inputs the closed loop gives them over
