@@ -11,9 +11,10 @@
 //! medians by 1000 for the time per step, and the two by each other for the speed ratio.
 //! `adaptive_parts_x1000/fuzzy_systems` times the generated step's four fuzzy systems alone on
 //! the same window (input cells, rule firing and centroids): the share of the step they take.
-//! `adaptive_text_to_formatted_rust_parts` splits the generator's time the same way. After the
-//! step group the bench prints the ratio measured in back-to-back pairs of windows as well
-//! (`adaptive_step_paired_x1000`), which a slow drift of the host's speed cannot move.
+//! `adaptive_text_to_formatted_rust_parts` splits the generator's time the same way. After
+//! these groups the bench prints the ratio and the fuzzy systems' share measured in rounds of
+//! back-to-back windows as well (`adaptive_step_paired_x1000`), which a slow drift of the host's
+//! speed cannot move.
 
 use std::path::Path;
 
@@ -104,28 +105,35 @@ fn steps(c: &mut Criterion) {
         )
     });
     group.finish();
-    fuzzy_share(c, &prefix, &trace);
-    paired_ratio(&strategy, generated_start, &prefix, &trace);
+    let inputs = fuzzy_inputs(&prefix, &trace);
+    fuzzy_share(c, &inputs);
+    paired_ratio(&strategy, generated_start, &prefix, &trace, &inputs);
 }
 
 /// Rounds of [`paired_ratio`].
 const PAIRED_ROUNDS: usize = 61;
 
 /// The speed ratio measured in pairs: each round times one measured window of each controller
-/// back to back (which goes first alternates), from the same closed-loop start as
-/// `adaptive_step_x1000`, and the ratio of the two times is taken within the round. The host's
-/// speed drifts over the seconds criterion spends on one benchmark before the next, which moves
-/// the ratio of two medians; a drift that slow is the same for both halves of a round. Prints
-/// the median ratio over the rounds and its quartiles.
+/// back to back, from the same closed-loop start as `adaptive_step_x1000`, and the ratio of the
+/// two times is taken within the round. The host's speed drifts over the seconds criterion
+/// spends on one benchmark before the next, which moves the ratio of two medians; a drift that
+/// slow is the same for every part of a round. Each round also times the four fuzzy systems on
+/// the window's inputs ([`fuzzy_systems`]), which gives their share of the generated step and
+/// the ratio the rest of the step bounds the speed-up to: interpreter / (generated − fuzzy),
+/// what the generated step would reach if its fuzzy systems cost nothing. The order of the
+/// three windows rotates from round to round. Prints the medians over the rounds and the
+/// quartiles of the ratio.
 fn paired_ratio(
     strategy: &yawc_dsl::ir::Strategy,
     generated_start: yawc_strategies::adaptive::Controller,
     prefix: &[Sensors],
     trace: &[Sensors],
+    inputs: &[(f64, f64, f64, f64)],
 ) {
+    use std::time::Instant;
     /// Seconds to step `controller` through `trace`.
     fn window<C: Controller>(controller: &mut C, trace: &[Sensors]) -> f64 {
-        let start = std::time::Instant::now();
+        let start = Instant::now();
         for sensors in trace {
             black_box(controller.step(black_box(sensors), 0.001));
         }
@@ -135,38 +143,49 @@ fn paired_ratio(
     let interpreters: Vec<Interpreter> = (0..PAIRED_ROUNDS)
         .map(|_| run_up(Interpreter::new(strategy), prefix))
         .collect();
-    let mut ratios: Vec<f64> = interpreters
-        .into_iter()
-        .enumerate()
-        .map(|(round, mut interpreter)| {
-            let mut generated = generated_start;
-            let (generated_time, interpreter_time) = if round % 2 == 0 {
-                let g = window(&mut generated, trace);
-                (g, window(&mut interpreter, trace))
-            } else {
-                let i = window(&mut interpreter, trace);
-                (window(&mut generated, trace), i)
+    let (mut ratios, mut shares, mut bounds) = (Vec::new(), Vec::new(), Vec::new());
+    for (round, mut interpreter) in interpreters.into_iter().enumerate() {
+        let mut generated = generated_start;
+        // [generated, fuzzy systems, interpreter], timed in a rotating order.
+        let mut times = [0.0; 3];
+        for part in (0..3).map(|k| (k + round) % 3) {
+            times[part] = match part {
+                0 => window(&mut generated, trace),
+                1 => {
+                    let start = Instant::now();
+                    fuzzy_systems(inputs);
+                    start.elapsed().as_secs_f64()
+                }
+                _ => window(&mut interpreter, trace),
             };
-            interpreter_time / generated_time
-        })
-        .collect();
-    ratios.sort_by(f64::total_cmp);
-    let quantile = |q: f64| ratios[((ratios.len() - 1) as f64 * q).round() as usize];
+        }
+        let [generated_time, fuzzy_time, interpreter_time] = times;
+        ratios.push(interpreter_time / generated_time);
+        shares.push(fuzzy_time / generated_time);
+        bounds.push(interpreter_time / (generated_time - fuzzy_time));
+    }
+    let median = |values: &mut Vec<f64>, q: f64| {
+        values.sort_by(f64::total_cmp);
+        values[((values.len() - 1) as f64 * q).round() as usize]
+    };
     println!(
         "adaptive_step_paired_x1000: interpreter / generated {:.1}x median over {PAIRED_ROUNDS} \
-         paired rounds (quartiles {:.1}x-{:.1}x)",
-        quantile(0.5),
-        quantile(0.25),
-        quantile(0.75),
+         paired rounds (quartiles {:.1}x-{:.1}x); the fuzzy systems {:.0} % of the generated \
+         step; interpreter / (generated - fuzzy systems) {:.1}x",
+        median(&mut ratios, 0.5),
+        median(&mut ratios, 0.25),
+        median(&mut ratios, 0.75),
+        100.0 * median(&mut shares, 0.5),
+        median(&mut bounds, 0.5),
     );
 }
 
-/// The four fuzzy systems of `adaptive` alone, on the inputs the closed loop gives them over
-/// the measured window: how much of the generated step they take. The stability index and μ
-/// are computed as the step computes them; the yaw error is rebuilt from each step's command
-/// (`γ_des − K γ`, the step's own arithmetic), and its rate is a plain difference quotient
-/// rather than the controller's filtered derivative, which visits the same cells.
-fn fuzzy_share(c: &mut Criterion, prefix: &[Sensors], trace: &[Sensors]) {
+/// The inputs of `adaptive`'s four fuzzy systems at each step of the measured window,
+/// `(stability index, μ, yaw error, yaw error rate)`. The stability index and μ are computed as
+/// the step computes them; the yaw error is rebuilt from each step's command (`γ_des − K γ`,
+/// the step's own arithmetic), and its rate is a plain difference quotient rather than the
+/// controller's filtered derivative, which visits the same cells.
+fn fuzzy_inputs(prefix: &[Sensors], trace: &[Sensors]) -> Vec<(f64, f64, f64, f64)> {
     use yawc_strategies::adaptive as generated;
     let mut controller = run_up(generated::Controller::new(), prefix);
     let mut inputs = Vec::with_capacity(trace.len());
@@ -180,17 +199,26 @@ fn fuzzy_share(c: &mut Criterion, prefix: &[Sensors], trace: &[Sensors]) {
         previous_error = Some(error);
         inputs.push((stability, mu, error, rate));
     }
+    inputs
+}
+
+/// The generated step's four fuzzy systems (input cells, rule firing and centroids) on each of
+/// `inputs`.
+fn fuzzy_systems(inputs: &[(f64, f64, f64, f64)]) {
+    use yawc_strategies::adaptive as generated;
+    for &(stability, mu, error, rate) in inputs {
+        black_box(generated::correction::infer(black_box(stability), mu));
+        black_box(generated::dkp::infer(black_box(error), rate));
+        black_box(generated::dki::infer(black_box(error), rate));
+        black_box(generated::dkd::infer(black_box(error), rate));
+    }
+}
+
+/// The four fuzzy systems of `adaptive` alone, on the inputs the closed loop gives them over
+/// the measured window ([`fuzzy_inputs`]): how much of the generated step they take.
+fn fuzzy_share(c: &mut Criterion, inputs: &[(f64, f64, f64, f64)]) {
     let mut group = c.benchmark_group("adaptive_parts_x1000");
-    group.bench_function("fuzzy_systems", |b| {
-        b.iter(|| {
-            for &(stability, mu, error, rate) in &inputs {
-                black_box(generated::correction::infer(black_box(stability), mu));
-                black_box(generated::dkp::infer(black_box(error), rate));
-                black_box(generated::dki::infer(black_box(error), rate));
-                black_box(generated::dkd::infer(black_box(error), rate));
-            }
-        })
-    });
+    group.bench_function("fuzzy_systems", |b| b.iter(|| fuzzy_systems(inputs)));
     group.finish();
 }
 
