@@ -129,6 +129,13 @@
 //! of the fired terms (three around a peak). The input memberships cost little: each cell's
 //! two terms are constants the compiler folds into their formulas.
 //!
+//! Timed in rounds of back-to-back windows, which a drifting host cannot skew (the bench's
+//! `adaptive_step_paired_x1000` line; two runs on a 2.0 GHz host), the step is 14.3–14.4× the
+//! interpreter's speed, the fuzzy systems are 50–57 % of it, and the interpreter over the rest
+//! of the step is 29–34×. A 20× step would need the fuzzy systems 2.0–2.3× faster; their
+//! centroids take about 13 cycles per block of four samples (6.5 ns at 2.0 GHz, the call's
+//! set-up included), on SSE2 and with the lane sums the interpreter's bits fix.
+//!
 //! Generation time is mostly syn parsing and prettyplease printing (and their allocations), in
 //! proportion to the tokens emitted (the bench's `adaptive_text_to_formatted_rust_parts`, one
 //! run on a 2.0 GHz host: of 16.5 ms from text to formatted Rust, parse + check 1.6 ms, syn's
