@@ -120,7 +120,8 @@ const PAIRED_ROUNDS: usize = 61;
 /// slow is the same for every part of a round. Each round also times the four fuzzy systems on
 /// the window's inputs ([`fuzzy_systems`]), which gives their share of the generated step and
 /// the ratio the rest of the step bounds the speed-up to: interpreter / (generated − fuzzy),
-/// what the generated step would reach if its fuzzy systems cost nothing. The order of the
+/// about what the generated step would reach if its fuzzy systems cost nothing (about: the
+/// systems are timed on [`fuzzy_inputs`], outside the step). The order of the
 /// three windows rotates from round to round. Prints the medians over the rounds and the
 /// quartiles of the ratio.
 fn paired_ratio(
@@ -164,7 +165,7 @@ fn paired_ratio(
         shares.push(fuzzy_time / generated_time);
         bounds.push(interpreter_time / (generated_time - fuzzy_time));
     }
-    let median = |values: &mut Vec<f64>, q: f64| {
+    let quantile = |values: &mut Vec<f64>, q: f64| {
         values.sort_by(f64::total_cmp);
         values[((values.len() - 1) as f64 * q).round() as usize]
     };
@@ -172,11 +173,11 @@ fn paired_ratio(
         "adaptive_step_paired_x1000: interpreter / generated {:.1}x median over {PAIRED_ROUNDS} \
          paired rounds (quartiles {:.1}x-{:.1}x); the fuzzy systems {:.0} % of the generated \
          step; interpreter / (generated - fuzzy systems) {:.1}x",
-        median(&mut ratios, 0.5),
-        median(&mut ratios, 0.25),
-        median(&mut ratios, 0.75),
-        100.0 * median(&mut shares, 0.5),
-        median(&mut bounds, 0.5),
+        quantile(&mut ratios, 0.5),
+        quantile(&mut ratios, 0.25),
+        quantile(&mut ratios, 0.75),
+        100.0 * quantile(&mut shares, 0.5),
+        quantile(&mut bounds, 0.5),
     );
 }
 
