@@ -15,9 +15,10 @@
 //!    *exactly* 0 there, by the chain conditions and the kernel's membership formulas), and the
 //!    input's cell function evaluates only those two, by the kernel's `MembershipFn::degree`,
 //!    in one match arm per cell that names its two constant terms (so the compiler folds each
-//!    term's shape and corners into its formula: a unit-width side divides by nothing); a later
-//!    system whose input has the same range, universe and terms as an earlier one uses that
-//!    system's constants and cell function;
+//!    term's shape and corners into its formula: a unit-width side divides by nothing); an
+//!    input with the same universe and terms as an earlier one (in its own system or an
+//!    earlier system) uses that input's cell function, terms and peaks, and one with the same
+//!    range as well uses its scaling too;
 //! 3. only the (at most four) rules of those terms get a strength, by the kernel's `AndOp`;
 //! 4. the fired rules' strengths are aggregated per output term (max, as the kernel does);
 //! 5. the centroid reads a crate-root `CentroidTable` of the output partition, which the
@@ -208,21 +209,31 @@ pub struct Needs {
     /// Centroid tables, shared by every system with the same output universe,
     /// resolution and terms (the three Δk systems of Table 2 have one between them).
     pub samples: Vec<SharedSamples>,
-    /// Inputs already emitted by an earlier system, for later systems with the same input
-    /// (the three Δk systems of Table 2 read `e` and `ec` through one pair of partitions).
+    /// Inputs already emitted, for later inputs with the same range and partition or the
+    /// same partition alone (the three Δk systems of Table 2 read `e` and `ec` through one pair
+    /// of scalings, and every input of `adaptive` through one cell function).
     inputs: Vec<SharedInput>,
 }
 
-/// An input partition emitted in one system's module and reused by later systems.
+/// An input already emitted (by an earlier system or earlier in the same one): where its
+/// scaling and its cell function are.
 #[derive(Debug)]
 struct SharedInput {
-    /// The range, universe and terms, as raw bits.
+    /// The range, universe and terms, as raw bits (what decides the scaling and the cell).
     key: Vec<u64>,
-    /// The module that emitted it, and the input's name there.
+    /// The universe and terms alone (what decides the cell function, terms and peaks).
+    partition: Vec<u64>,
+    scaling: Owned,
+    cell: Owned,
+}
+
+/// An item of one system's module that later inputs may reuse: the module, the input it was
+/// emitted for, and the item's name.
+#[derive(Clone, Debug)]
+struct Owned {
     module: Ident,
-    name: String,
-    scaling: Ident,
-    cell: Ident,
+    input: String,
+    ident: Ident,
 }
 
 /// One crate-root table of centroid samples.
@@ -257,9 +268,9 @@ fn samples_key(universe: [f64; 2], resolution: u32, terms: &[Membership]) -> Vec
 }
 
 /// The bits that decide an input's scaling, terms and cell peaks.
-fn input_key(range: [f64; 2], universe: [f64; 2], terms: &[Membership]) -> Vec<u64> {
+fn input_key(range: [f64; 2], partition: &[u64]) -> Vec<u64> {
     let mut key = vec![range[0].to_bits(), range[1].to_bits()];
-    key.extend(samples_key(universe, 0, terms));
+    key.extend_from_slice(partition);
     key
 }
 
@@ -391,34 +402,34 @@ fn scaling_const(range: [f64; 2], universe: [f64; 2]) -> TokenStream {
     quote!(Scaling { range: #range, universe: #universe })
 }
 
-/// Per input: its items (`Scaling`, terms, inner peaks and cell function), and the names a
-/// system calls: the scaling and the cell function.
+/// Per input: its items (any of `Scaling`, terms, inner peaks and cell function it emits), and
+/// the two names a system calls, each either in the system's own module or reused from an
+/// earlier system's.
 struct InputItems {
     items: TokenStream,
-    scaling: Ident,
-    cell: Ident,
-    /// The module of an earlier system whose items these are (then `items` is empty).
-    owner: Option<(Ident, String)>,
+    scaling: Owned,
+    cell: Owned,
 }
 
 impl InputItems {
-    /// `(k, [μ_k, μ_(k+1)])` of the physical input `arg`, from inside the system's module.
-    fn cell(&self, arg: &Ident) -> TokenStream {
-        let (scaling, cell) = (&self.scaling, &self.cell);
-        let prefix = match &self.owner {
-            Some((module, _)) => quote!(super::#module::),
-            None => TokenStream::new(),
+    /// `(k, [μ_k, μ_(k+1)])` of the physical input `arg`, from inside `module`.
+    fn cell(&self, arg: &Ident, module: &Ident) -> TokenStream {
+        let path = |owned: &Owned| {
+            let ident = &owned.ident;
+            if owned.module == *module {
+                quote!(#ident)
+            } else {
+                let owner = &owned.module;
+                quote!(super::#owner::#ident)
+            }
         };
-        quote!(#prefix #cell(scale_input(#arg, &#prefix #scaling)))
+        let (scaling, cell) = (path(&self.scaling), path(&self.cell));
+        quote!(#cell(scale_input(#arg, &#scaling)))
     }
 }
 
-fn input_items(
-    system: &FuzzySystem,
-    k: usize,
-    boundaries: &[f64],
-    names: &mut Namer,
-) -> InputItems {
+/// Input `k`'s `Scaling` constant, and its name.
+fn scaling_items(system: &FuzzySystem, k: usize, names: &mut Namer) -> (TokenStream, Ident) {
     let input = &system.inputs[k];
     let scaling = names.ident(&input.name, Case::Screaming);
     let scaling_value = scaling_const(input.range, input.universe);
@@ -426,6 +437,22 @@ fn input_items(
         " Input `{}`: physical range [{}, {}] mapped onto the universe [{}, {}] and clamped.",
         input.name, input.range[0], input.range[1], input.universe[0], input.universe[1]
     );
+    let items = quote! {
+        #[doc = #scaling_doc]
+        pub const #scaling: Scaling = #scaling_value;
+    };
+    (items, scaling)
+}
+
+/// Input `k`'s partition: its terms, inner peaks and cell function, and the cell function's
+/// name.
+fn partition_items(
+    system: &FuzzySystem,
+    k: usize,
+    boundaries: &[f64],
+    names: &mut Namer,
+) -> (TokenStream, Ident) {
+    let input = &system.inputs[k];
     let terms = names.ident(&format!("{}_terms", input.name), Case::Screaming);
     let peaks = names.ident(&format!("{}_peaks", input.name), Case::Screaming);
     let cell = names.ident(&format!("{}_cell", input.name), Case::Snake);
@@ -451,20 +478,13 @@ fn input_items(
     let cell_fn = cell_function(&input.name, &cell, &terms, &peaks, boundaries.len());
     let boundaries = boundaries.iter().map(|&b| float(b));
     let items = quote! {
-        #[doc = #scaling_doc]
-        pub const #scaling: Scaling = #scaling_value;
         #[doc = #terms_doc]
         pub const #terms: [MembershipFn; #n_terms] = [#(#values),*];
         #[doc = #peaks_doc]
         pub const #peaks: [f64; #n_peaks] = [#(#boundaries),*];
         #cell_fn
     };
-    InputItems {
-        items,
-        scaling,
-        cell,
-        owner: None,
-    }
+    (items, cell)
 }
 
 /// The cell function of a chain input with `n_peaks` inner peaks (so `n_peaks + 2` terms):
@@ -490,7 +510,8 @@ fn cell_function(
     });
     let doc = format!(
         " The cell of input `{input}` at the scaled `x` and the memberships of its two terms: \
-         `(k, [μ_k(x), μ_(k+1)(x)])`, every other term being exactly zero there."
+         `(k, [μ_k(x), μ_(k+1)(x)])`, every other term being exactly zero there. Every later \
+         input with the same universe and terms uses it too."
     );
     quote! {
         #[doc = #doc]
@@ -504,8 +525,9 @@ fn cell_function(
     }
 }
 
-/// The items of input `k`, or, when an earlier system has emitted an input with the same
-/// range, universe and terms, that system's items (no new items).
+/// The items of input `k` in `module`, reusing what earlier inputs emitted: an input with the
+/// same range, universe and terms gives its scaling and cell function (no new items), and one
+/// with the same universe and terms alone gives its cell function (only the scaling is new).
 fn shared_input_items(
     system: &FuzzySystem,
     module: &Ident,
@@ -516,20 +538,37 @@ fn shared_input_items(
 ) -> InputItems {
     let input = &system.inputs[k];
     let terms: Vec<Membership> = input.terms.iter().map(|t| t.membership).collect();
-    let key = input_key(input.range, input.universe, &terms);
+    let partition = samples_key(input.universe, 0, &terms);
+    let key = input_key(input.range, &partition);
     if let Some(shared) = needs.inputs.iter().find(|i| i.key == key) {
         return InputItems {
             items: TokenStream::new(),
             scaling: shared.scaling.clone(),
             cell: shared.cell.clone(),
-            owner: Some((shared.module.clone(), shared.name.clone())),
         };
     }
-    let items = input_items(system, k, boundaries, names);
+    let owned = |ident: Ident| Owned {
+        module: module.clone(),
+        input: input.name.clone(),
+        ident,
+    };
+    let (mut items, scaling) = scaling_items(system, k, names);
+    let cell = match needs.inputs.iter().find(|i| i.partition == partition) {
+        Some(shared) => shared.cell.clone(),
+        None => {
+            let (partition_items, cell) = partition_items(system, k, boundaries, names);
+            items.extend(partition_items);
+            owned(cell)
+        }
+    };
+    let items = InputItems {
+        items,
+        scaling: owned(scaling),
+        cell,
+    };
     needs.inputs.push(SharedInput {
         key,
-        module: module.clone(),
-        name: input.name.clone(),
+        partition,
         scaling: items.scaling.clone(),
         cell: items.cell.clone(),
     });
@@ -756,7 +795,7 @@ fn specialised(
         .collect();
     for (k, input) in inputs.iter().enumerate() {
         let (index, degrees) = &cell_locals[k];
-        let cell = input.cell(&args[k]);
+        let cell = input.cell(&args[k], module);
         body.extend(quote! {
             let (#index, #degrees) = #cell;
         });
@@ -857,11 +896,25 @@ fn specialised(
         system.name
     );
     for (input, items) in system.inputs.iter().zip(&inputs) {
-        if let Some((owner, name)) = &items.owner {
+        let (scaling, cell) = (&items.scaling, &items.cell);
+        if scaling.module != *module {
             infer_doc.push_str(&format!(
-                " Input `{}` has the range, universe and terms of input `{name}` of `{owner}` \
-                 and uses its scaling, terms and peaks.",
-                input.name
+                " Input `{}` has the range, universe and terms of input `{}` of `{}` and uses \
+                 its scaling",
+                input.name, scaling.input, scaling.module
+            ));
+            if cell.module != scaling.module || cell.input != scaling.input {
+                infer_doc.push_str(&format!(
+                    ", and the cell function of input `{}` of `{}`",
+                    cell.input, cell.module
+                ));
+            }
+            infer_doc.push('.');
+        } else if cell.module != *module || cell.input != input.name {
+            infer_doc.push_str(&format!(
+                " Input `{}` has the universe and terms of input `{}` of `{}` and uses its cell \
+                 function (terms and peaks).",
+                input.name, cell.input, cell.module
             ));
         }
     }

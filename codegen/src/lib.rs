@@ -143,6 +143,10 @@
 //! tokens, and prettyplease 1.8 ms), which is why systems share centroid tables, input
 //! partitions and cell functions and the `chain_position` and `fire` helpers, and why the
 //! centroid tables are a `const fn` call on the output terms rather than hundreds of literals.
+//! One cell function serves every input with the same universe and terms whatever its range
+//! (all four inputs of `adaptive`): that took `adaptive`'s file from 35.8 to 31.4 KB and about
+//! 5,600 to 4,600 tokens, and syn's parse plus prettyplease's printing of it from 13.0 to
+//! 10.7 ms (medians of 60 alternating rounds in one process on the 2.0 GHz host).
 //! `benches/codegen.rs` measures the step next to the interpreter's on the same closed-loop
 //! sensor trace, and the text-to-Rust time.
 //!
@@ -248,6 +252,23 @@ mod tests {
         assert_eq!(text.matches("const DKP_OUT_CENTROID").count(), 1);
         assert_eq!(text.matches("= &super::DKP_OUT_CENTROID;").count(), 3);
         assert_eq!(text.matches("= &super::CORRECTION_K_CENTROID;").count(), 1);
+    }
+
+    #[test]
+    fn inputs_with_one_partition_share_their_cell_function() {
+        // `e` and `ec` of the Δk systems: one universe and one set of terms, two ranges.
+        let text = generate_lib_rs(&testing::paper_like(), "0123").expect("generates");
+        assert_eq!(text.matches("pub fn e_cell(").count(), 1);
+        assert_eq!(text.matches("pub fn ec_cell(").count(), 0);
+        assert_eq!(text.matches("pub const EC: Scaling").count(), 1);
+        assert!(text.contains("= e_cell(scale_input(ec, &EC));"), "{text}");
+        assert_eq!(
+            text.matches("= super::dkp::e_cell(scale_input(ec, &super::dkp::EC));")
+                .count(),
+            2
+        );
+        // `stability` and `mu` of the correction differ in universe: a cell function each.
+        assert!(text.contains("pub fn mu_cell("), "{text}");
     }
 
     #[test]
