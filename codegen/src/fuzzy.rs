@@ -897,7 +897,8 @@ fn specialised(
     );
     for (input, items) in system.inputs.iter().zip(&inputs) {
         let (scaling, cell) = (&items.scaling, &items.cell);
-        if scaling.module != *module {
+        let own = |owned: &Owned| owned.module == *module && owned.input == input.name;
+        if !own(scaling) {
             infer_doc.push_str(&format!(
                 " Input `{}` has the range, universe and terms of input `{}` of `{}` and uses \
                  its scaling",
@@ -910,7 +911,7 @@ fn specialised(
                 ));
             }
             infer_doc.push('.');
-        } else if cell.module != *module || cell.input != input.name {
+        } else if !own(cell) {
             infer_doc.push_str(&format!(
                 " Input `{}` has the universe and terms of input `{}` of `{}` and uses its cell \
                  function (terms and peaks).",

@@ -272,6 +272,29 @@ mod tests {
     }
 
     #[test]
+    fn a_second_input_like_the_first_uses_its_scaling_and_cell_function() {
+        let mut strategy = testing::paper_like();
+        let correction = &mut strategy.fuzzy[0];
+        let stability = correction.inputs[0].clone();
+        let mu = &mut correction.inputs[1];
+        (mu.range, mu.universe, mu.terms) = (stability.range, stability.universe, stability.terms);
+        let text = generate_lib_rs(&strategy, "0123").expect("generates");
+        assert!(!text.contains("pub const MU: Scaling"), "{text}");
+        assert!(!text.contains("pub fn mu_cell("), "{text}");
+        assert!(
+            text.contains("= stability_cell(scale_input(mu, &STABILITY));"),
+            "{text}"
+        );
+        assert!(
+            text.contains(
+                "Input `mu` has the range, universe and terms of input `stability` of \
+                 `correction` and uses its scaling."
+            ),
+            "{text}"
+        );
+    }
+
+    #[test]
     fn the_text_layout_of_a_rule_table_survives() {
         let text = generate_lib_rs(&testing::paper_like(), "0123").expect("generates");
         // Row NB of the correction table as the hand-built IR writes it (rows μ, columns s).
