@@ -219,9 +219,9 @@ pub struct Needs {
 /// scaling and its cell function are.
 #[derive(Debug)]
 struct SharedInput {
-    /// The range, universe and terms, as raw bits (what decides the scaling and the cell).
-    key: Vec<u64>,
-    /// The universe and terms alone (what decides the cell function, terms and peaks).
+    /// The range, as raw bits: with the partition, what decides the scaling.
+    range: [u64; 2],
+    /// The universe and terms, as raw bits: what decides the cell function, terms and peaks.
     partition: Vec<u64>,
     scaling: Owned,
     cell: Owned,
@@ -264,13 +264,6 @@ fn samples_key(universe: [f64; 2], resolution: u32, terms: &[Membership]) -> Vec
         key.push(tag);
         key.extend(values.iter().map(|v| v.to_bits()));
     }
-    key
-}
-
-/// The bits that decide an input's scaling, terms and cell peaks.
-fn input_key(range: [f64; 2], partition: &[u64]) -> Vec<u64> {
-    let mut key = vec![range[0].to_bits(), range[1].to_bits()];
-    key.extend_from_slice(partition);
     key
 }
 
@@ -539,8 +532,12 @@ fn shared_input_items(
     let input = &system.inputs[k];
     let terms: Vec<Membership> = input.terms.iter().map(|t| t.membership).collect();
     let partition = samples_key(input.universe, 0, &terms);
-    let key = input_key(input.range, &partition);
-    if let Some(shared) = needs.inputs.iter().find(|i| i.key == key) {
+    let range = input.range.map(f64::to_bits);
+    if let Some(shared) = needs
+        .inputs
+        .iter()
+        .find(|i| i.range == range && i.partition == partition)
+    {
         return InputItems {
             items: TokenStream::new(),
             scaling: shared.scaling.clone(),
@@ -567,7 +564,7 @@ fn shared_input_items(
         cell,
     };
     needs.inputs.push(SharedInput {
-        key,
+        range,
         partition,
         scaling: items.scaling.clone(),
         cell: items.cell.clone(),
