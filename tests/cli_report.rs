@@ -40,6 +40,10 @@ fn one_strategy_report_has_every_scenario_and_its_plots() {
     );
     let stdout = String::from_utf8_lossy(&run.stdout);
     assert!(stdout.contains("report.md (4 runs"), "{stdout}");
+    assert!(
+        stdout.contains("no expected ordering applies"),
+        "a report without ordinary and adaptive says no ordering applies: {stdout}"
+    );
     // One progress line per run on stderr.
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(

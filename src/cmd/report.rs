@@ -107,14 +107,19 @@ pub fn run(args: Args) -> ExitCode {
     match report::write_report(&input, &args.out, &progress) {
         Ok(summary) => {
             let held = summary.checks.iter().filter(|c| c.holds).count();
+            let orderings = if summary.checks.is_empty() {
+                "no expected ordering applies (they compare strategies named speed_only, \
+                 ordinary and adaptive)"
+                    .to_string()
+            } else {
+                format!("{held} of {} expected orderings hold", summary.checks.len())
+            };
             println!(
-                "wrote {} ({} runs, {} through generated controllers; {} plots); {held} of {} \
-                 expected orderings hold",
+                "wrote {} ({} runs, {} through generated controllers; {} plots); {orderings}",
                 summary.markdown.display(),
                 summary.runs,
                 summary.generated_runs,
                 summary.plots.len(),
-                summary.checks.len()
             );
             for c in summary.checks.iter().filter(|c| !c.holds) {
                 println!("  does not hold: {}", c.description);
