@@ -41,7 +41,7 @@ fn one_strategy_report_has_every_scenario_and_its_plots() {
     let stdout = String::from_utf8_lossy(&run.stdout);
     assert!(stdout.contains("report.md (4 runs"), "{stdout}");
     assert!(
-        stdout.contains("no expected ordering applies"),
+        stdout.contains("no expected ordering applies (they need strategies named ordinary and"),
         "a report without ordinary and adaptive says no ordering applies: {stdout}"
     );
     // One progress line per run on stderr.

@@ -108,8 +108,8 @@ pub fn run(args: Args) -> ExitCode {
         Ok(summary) => {
             let held = summary.checks.iter().filter(|c| c.holds).count();
             let orderings = if summary.checks.is_empty() {
-                "no expected ordering applies (they compare strategies named speed_only, \
-                 ordinary and adaptive)"
+                "no expected ordering applies (they need strategies named ordinary and \
+                 adaptive)"
                     .to_string()
             } else {
                 format!("{held} of {} expected orderings hold", summary.checks.len())
