@@ -75,8 +75,10 @@ fn check_exit_codes_for_mixed_files_and_usage() {
         yawc(&["check", "--no-such-flag", &good]).status.code(),
         Some(2)
     );
-    let missing = yawc(&["check", "/nonexistent/strategy.yaw"]);
-    assert_eq!(missing.status.code(), Some(2));
+    // A file that cannot be read is bad input like any other: exit 1, as every subcommand does,
+    // and the other files are still checked.
+    let missing = yawc(&["check", "/nonexistent/strategy.yaw", &good]);
+    assert_eq!(missing.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&missing.stderr).contains("cannot read"));
 }
 
@@ -148,4 +150,16 @@ fn fmt_check_passes_on_the_strategies_and_names_files_that_differ() {
     let out = yawc(&["fmt", &broken]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("broken.yaw:"));
+
+    let out = yawc(&[
+        "fmt",
+        "--check",
+        &dir.join("absent.yaw").display().to_string(),
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "an unreadable file is bad input"
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read"));
 }

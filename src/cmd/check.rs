@@ -1,7 +1,7 @@
 //! `yawc check FILE... [--ir]`: parse and check strategies, render diagnostics.
 //!
-//! Exit codes: 0 when every file is valid, 1 when any file has a diagnostic, 2 when a file
-//! cannot be read (like clap's usage errors: the command could not do its job at all).
+//! Exit codes: 0 when every file is valid, 1 when any file cannot be read or has a diagnostic
+//! (every file is still checked), 2 for a usage error (clap's).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -18,32 +18,17 @@ pub struct Args {
     pub ir: bool,
 }
 
-/// The outcome of reading and checking one file.
-enum Outcome {
-    Valid,
-    Diagnostics,
-    Unreadable,
-}
-
 pub fn run(args: Args) -> ExitCode {
-    let mut worst = 0u8;
+    let mut all_valid = true;
     for path in &args.files {
-        let code = match check_one(path, args.ir) {
-            Outcome::Valid => 0,
-            Outcome::Diagnostics => 1,
-            Outcome::Unreadable => 2,
-        };
-        worst = worst.max(code);
+        all_valid &= check_one(path, args.ir).is_ok();
     }
-    ExitCode::from(worst)
+    ExitCode::from(if all_valid { 0 } else { 1 })
 }
 
-fn check_one(path: &Path, print_ir: bool) -> Outcome {
-    let strategy = match load::strategy(path) {
-        Ok(strategy) => strategy,
-        Err(LoadError::Unreadable) => return Outcome::Unreadable,
-        Err(LoadError::Invalid) => return Outcome::Diagnostics,
-    };
+/// Reads and checks one file, printing its IR when asked; every message goes to stderr.
+fn check_one(path: &Path, print_ir: bool) -> Result<(), LoadError> {
+    let strategy = load::strategy(path)?;
     if print_ir {
         match serde_json::to_string_pretty(&strategy) {
             Ok(json) => println!("{json}"),
@@ -52,9 +37,9 @@ fn check_one(path: &Path, print_ir: bool) -> Outcome {
                     "error: cannot print the IR of {} as JSON: {e}",
                     path.display()
                 );
-                return Outcome::Diagnostics;
+                return Err(LoadError);
             }
         }
     }
-    Outcome::Valid
+    Ok(())
 }

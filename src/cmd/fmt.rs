@@ -3,12 +3,12 @@
 //! Without `--check` each file is rewritten in place when its layout differs (and left
 //! untouched otherwise). With `--check` nothing is written; every file whose layout differs is
 //! named on stderr. Exit codes: 0 all canonical (or rewritten), 1 a file differs under
-//! `--check` or has a syntax error, 2 a file cannot be read or written.
+//! `--check`, has a syntax error or cannot be read or written, 2 a usage error (clap's).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use super::load::{self, LoadError};
+use super::load;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -21,40 +21,41 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> ExitCode {
-    let mut worst = 0u8;
+    let mut all_canonical = true;
     for path in &args.files {
-        worst = worst.max(format_one(path, args.check));
+        all_canonical &= format_one(path, args.check);
     }
-    ExitCode::from(worst)
+    ExitCode::from(if all_canonical { 0 } else { 1 })
 }
 
-fn format_one(path: &Path, check: bool) -> u8 {
+/// Formats one file (or checks it under `--check`): true when it is canonical or was rewritten;
+/// false, with the message on stderr, when `--check` finds it differs or it cannot be read,
+/// parsed or written.
+fn format_one(path: &Path, check: bool) -> bool {
     let name = path.display().to_string();
-    let source = match load::source(path) {
-        Ok(text) => text,
-        Err(LoadError::Unreadable) => return 2,
-        Err(LoadError::Invalid) => return 1,
+    let Ok(source) = load::source(path) else {
+        return false;
     };
     let source = source.as_str();
     let formatted = match yawc_dsl::format(source) {
         Ok(f) => f,
         Err(d) => {
             eprint!("{}", d.render(&name, source));
-            return 1;
+            return false;
         }
     };
     if formatted == source {
-        return 0;
+        return true;
     }
     if check {
         eprintln!("{name}: not in canonical layout (run `yawc fmt {name}`)");
-        return 1;
+        return false;
     }
     match std::fs::write(path, formatted) {
-        Ok(()) => 0,
+        Ok(()) => true,
         Err(e) => {
             eprintln!("error: cannot write {name}: {e}");
-            2
+            false
         }
     }
 }

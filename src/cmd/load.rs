@@ -4,27 +4,23 @@ use std::path::Path;
 
 use yawc_dsl::ir::Strategy;
 
-/// Why a strategy file could not be loaded; the message is already on stderr.
+/// A strategy file could not be loaded (unreadable, not UTF-8, or with diagnostics); the message
+/// is already on stderr. Every subcommand exits 1 on it, like on any other bad input.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LoadError {
-    /// The file could not be read at all.
-    Unreadable,
-    /// The file was read and has diagnostics.
-    Invalid,
-}
+pub struct LoadError;
 
 /// The bytes of `path` decoded as UTF-8 source, or the diagnostic rendered to stderr.
 pub fn source(path: &Path) -> Result<String, LoadError> {
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| {
         eprintln!("error: cannot read {name}: {e}");
-        LoadError::Unreadable
+        LoadError
     })?;
     match yawc_dsl::source_from_bytes(&bytes) {
         Ok(text) => Ok(text.to_owned()),
         Err(d) => {
             eprint!("{}", d.render(&name, &String::from_utf8_lossy(&bytes)));
-            Err(LoadError::Invalid)
+            Err(LoadError)
         }
     }
 }
@@ -33,7 +29,7 @@ pub fn source(path: &Path) -> Result<String, LoadError> {
 pub fn compile(path: &Path, text: &str) -> Result<Strategy, LoadError> {
     yawc_dsl::compile(text).map_err(|d| {
         eprint!("{}", d.render(&path.display().to_string(), text));
-        LoadError::Invalid
+        LoadError
     })
 }
 
