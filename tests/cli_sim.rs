@@ -158,6 +158,26 @@ fn errors_exit_1_with_a_message() {
     assert!(text(&unitless.stderr).contains("give a unit"));
     let wrong_unit = yawc(&["--scenario", "dlc-dry", "--speed", "70kg"], files);
     assert_eq!(wrong_unit.status.code(), Some(1));
+    // Negative values reach yawc's range check (not clap's "unexpected argument", exit 2), and
+    // the speed is named as typed.
+    let reverse = yawc(&["--scenario", "dlc-dry", "--speed", "-5km/h"], files);
+    assert_eq!(reverse.status.code(), Some(1));
+    assert!(
+        text(&reverse.stderr).contains("invalid --speed `-5km/h`: expected 1 to 60 m/s"),
+        "{}",
+        text(&reverse.stderr)
+    );
+    let too_fast = yawc(&["--scenario", "dlc-dry", "--speed", "300km/h"], files);
+    assert!(text(&too_fast.stderr).contains("`300km/h`"));
+    for flag in ["--mu-low", "--mu-high"] {
+        let negative = yawc(&["--scenario", "dlc-mu-split", flag, "-0.2"], files);
+        assert_eq!(negative.status.code(), Some(1), "{flag}");
+        assert!(
+            text(&negative.stderr).contains("expected 0.05 to 1.5"),
+            "{}",
+            text(&negative.stderr)
+        );
+    }
 
     let engine = yawc(&["--scenario", "dlc-dry", "--engine", "warp"], files);
     assert_eq!(engine.status.code(), Some(1));

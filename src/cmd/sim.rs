@@ -34,13 +34,15 @@ pub struct Args {
     #[arg(long)]
     pub json: bool,
     /// Override the scenario speed, with a unit (e.g. 70km/h).
-    #[arg(long)]
+    // Hyphen values pass through so that `-5km/h` gets yawc's range message, not clap's
+    // "unexpected argument".
+    #[arg(long, allow_hyphen_values = true)]
     pub speed: Option<String>,
     /// Override the low adhesion coefficient of the scenario.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub mu_low: Option<f64>,
     /// Override the high adhesion coefficient of the scenario.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub mu_high: Option<f64>,
     /// Run the interpreter (`interp`) or the compiled-in generated controller (`generated`).
     #[arg(long, default_value = "interp")]
@@ -90,7 +92,21 @@ fn execute(args: &Args) -> Result<(), String> {
         mu_low: args.mu_low,
         mu_high: args.mu_high,
     };
-    let scenario = sim::scenario(&args.scenario, &overrides).map_err(|e| e.to_string())?;
+    let scenario =
+        sim::scenario(&args.scenario, &overrides).map_err(|e| match (e, &args.speed) {
+            // Name the speed as it was typed; the scenario only sees m/s.
+            (
+                sim::ScenarioError::InvalidOverride {
+                    what: "speed",
+                    expected,
+                    ..
+                },
+                Some(text),
+            ) => {
+                format!("invalid --speed `{text}`: {expected}")
+            }
+            (e, _) => e.to_string(),
+        })?;
     let entries = compile_all(&args.files)?;
 
     let mut runs: Vec<(String, Run)> = Vec::with_capacity(entries.len());
