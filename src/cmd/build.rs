@@ -43,12 +43,18 @@ fn not_a_runtime(path: &Path) -> Option<String> {
     let manifest = path.join("Cargo.toml");
     match std::fs::read_to_string(&manifest) {
         Err(e) => Some(format!("cannot read {}: {e}", manifest.display())),
-        Ok(text) if text.lines().any(|l| l.trim() == r#"name = "yawc-runtime""#) => None,
+        Ok(text) if text.lines().any(names_the_runtime) => None,
         Ok(_) => Some(format!(
             "{} is not the manifest of yawc-runtime",
             manifest.display()
         )),
     }
+}
+
+/// Whether a manifest line is `name = "yawc-runtime"`, however it is spaced.
+fn names_the_runtime(line: &str) -> bool {
+    line.split_once('=')
+        .is_some_and(|(key, value)| key.trim() == "name" && value.trim() == "\"yawc-runtime\"")
 }
 
 pub fn run(args: Args) -> ExitCode {
@@ -102,4 +108,20 @@ fn build(args: &Args) -> Result<Built, Error> {
         },
     )?;
     Ok((yawc_codegen::write_files(&args.out, &files)?, runtime_path))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_runtime_manifest_is_recognised_however_it_is_spaced() {
+        assert!(names_the_runtime(r#"name = "yawc-runtime""#));
+        assert!(names_the_runtime(r#"  name="yawc-runtime"  "#));
+        assert!(!names_the_runtime(r#"name = "yawc-strategies""#));
+        assert!(!names_the_runtime(r#"rename = "yawc-runtime""#));
+        assert_eq!(not_a_runtime(&default_runtime_path()), None);
+        let strategies = Path::new(env!("CARGO_MANIFEST_DIR")).join("strategies");
+        assert!(not_a_runtime(&strategies).is_some_and(|why| why.contains("not the manifest")));
+    }
 }

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use super::load::{self, LoadError};
+use super::load;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -21,14 +21,17 @@ pub struct Args {
 pub fn run(args: Args) -> ExitCode {
     let mut all_valid = true;
     for path in &args.files {
-        all_valid &= check_one(path, args.ir).is_ok();
+        all_valid &= check_one(path, args.ir);
     }
     ExitCode::from(if all_valid { 0 } else { 1 })
 }
 
-/// Reads and checks one file, printing its IR when asked; every message goes to stderr.
-fn check_one(path: &Path, print_ir: bool) -> Result<(), LoadError> {
-    let strategy = load::strategy(path)?;
+/// Reads and checks one file, printing its IR when asked: true when it is valid; false, with the
+/// message on stderr, when it cannot be read, has diagnostics or its IR cannot be printed.
+fn check_one(path: &Path, print_ir: bool) -> bool {
+    let Ok(strategy) = load::strategy(path) else {
+        return false;
+    };
     if print_ir {
         match serde_json::to_string_pretty(&strategy) {
             Ok(json) => println!("{json}"),
@@ -37,9 +40,9 @@ fn check_one(path: &Path, print_ir: bool) -> Result<(), LoadError> {
                     "error: cannot print the IR of {} as JSON: {e}",
                     path.display()
                 );
-                return Err(LoadError);
+                return false;
             }
         }
     }
-    Ok(())
+    true
 }
