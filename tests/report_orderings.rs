@@ -1,113 +1,198 @@
-//! Pins the orderings of the paper's comparison (not the numbers) on the yawc plant.
+//! Pins the orderings of the paper's comparison (not the numbers) on the yawc plant, and the
+//! measured mechanism of each one that does not hold.
 //!
-//! Each expected ordering of `yawc_runtime::report::orderings` is asserted as it stands today:
-//! a change to a strategy, a kernel or the plant that flips one fails here, whichever way.
+//! Of the twelve expected orderings of `yawc_runtime::report::orderings`, nine hold today and
+//! must keep holding. The three that do not are not asserted as goals met: for each, the test
+//! pins what the README and the report say causes it (the μ limits not binding and K = 1
+//! tying ordinary on the μ-split; ordinary's μ-blind reference asking for more yaw rate than
+//! the joint road carries), so a change that alters the explanation fails here, and a change
+//! that makes one of them hold fails with a message naming the docs to update.
 
 use std::path::Path;
 
+use yawc_dsl::ir::Strategy;
 use yawc_runtime::interp::Interpreter;
-use yawc_runtime::report::orderings;
-use yawc_runtime::sim::{self, Metrics, Overrides};
+use yawc_runtime::report::{orderings, peak_yaw_demand_ratio, with_design_mu};
+use yawc_runtime::sim::{self, Metrics, Overrides, Run};
 
-fn metrics(strategy: &str, scenario: &str) -> Metrics {
+/// The orderings that hold on the yawc plant: each must keep holding.
+const HOLDING: [&str; 9] = [
+    "dlc-mu-split: adaptive has a lower μ-limited sideslip RMS error than ordinary",
+    "dlc-joint: adaptive has a lower μ-limited yaw-rate RMS error than ordinary",
+    "dlc-joint: adaptive has a lower μ-limited sideslip RMS error than ordinary",
+    "dlc-joint: adaptive has a lower max |β| than speed-only",
+    "dlc-joint: adaptive completes (stable recovery)",
+    "split-mu-braking: ordinary has a lower max |β| than speed-only",
+    "split-mu-braking: adaptive has a lower max |β| than speed-only",
+    "split-mu-braking: ordinary completes (stable recovery)",
+    "split-mu-braking: adaptive completes (stable recovery)",
+];
+
+/// The orderings that do not hold, as the README's comparison table and the report's
+/// "Why the orderings that do not hold do not" section describe them.
+const MISSING: [&str; 3] = [
+    "dlc-mu-split: adaptive has a lower μ-limited yaw-rate RMS error than ordinary",
+    "dlc-joint: ordinary has a lower max |β| than speed-only",
+    "dlc-joint: ordinary completes (stable recovery)",
+];
+
+fn strategy(file: &str) -> Strategy {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("strategies")
-        .join(format!("{strategy}.yaw"));
+        .join(format!("{file}.yaw"));
     let text = std::fs::read_to_string(path).expect("strategy files are readable");
-    let ir = yawc_dsl::compile(&text).expect("strategy files check cleanly");
+    yawc_dsl::compile(&text).expect("strategy files check cleanly")
+}
+
+fn run(strategy: &Strategy, scenario: &str) -> Run {
     let scenario = sim::scenario(scenario, &Overrides::default()).expect("built-in scenario");
-    sim::run(&scenario, &mut Interpreter::new(&ir)).metrics
+    sim::run(&scenario, &mut Interpreter::new(strategy))
 }
 
-fn outcomes(scenario: &str) -> Vec<(String, bool)> {
-    let runs: Vec<(&str, Metrics)> = ["speed_only", "ordinary", "adaptive"]
+/// Every expected ordering of the three scenarios with the paper's expectations, in order.
+fn checks() -> Vec<(String, bool)> {
+    let (speed_only, ordinary, adaptive) = (
+        strategy("speed-only"),
+        strategy("ordinary"),
+        strategy("adaptive"),
+    );
+    let mut all = Vec::new();
+    for scenario in ["dlc-mu-split", "dlc-joint", "split-mu-braking"] {
+        let runs: Vec<(&str, Metrics)> = [
+            ("speed_only", &speed_only),
+            ("ordinary", &ordinary),
+            ("adaptive", &adaptive),
+        ]
         .into_iter()
-        .zip(["speed-only", "ordinary", "adaptive"])
-        .map(|(name, file)| (name, metrics(file, scenario)))
+        .map(|(name, s)| (name, run(s, scenario).metrics))
         .collect();
-    let rows: Vec<(&str, &Metrics)> = runs.iter().map(|(n, m)| (*n, m)).collect();
-    orderings(scenario, &rows)
-        .into_iter()
-        .map(|c| (c.description, c.holds))
-        .collect()
-}
-
-fn assert_outcomes(scenario: &str, expected: &[(&str, bool)]) {
-    let got = outcomes(scenario);
-    let got: Vec<(&str, bool)> = got.iter().map(|(d, h)| (d.as_str(), *h)).collect();
-    assert_eq!(got, expected, "orderings on {scenario}");
+        let rows: Vec<(&str, &Metrics)> = runs.iter().map(|(n, m)| (*n, m)).collect();
+        all.extend(
+            orderings(scenario, &rows)
+                .into_iter()
+                .map(|c| (c.description, c.holds)),
+        );
+    }
+    all
 }
 
 #[test]
-fn dlc_mu_split_orderings() {
-    assert_outcomes(
-        "dlc-mu-split",
-        &[
-            // FIXME: K = 1 is the best yaw-rate tracker when the stability index is near zero,
-            // and on this constant-speed manoeuvre neither the limits nor the allocator bounds
-            // bind, so adaptive's K correction can only bias its yaw rate (see report.md).
-            (
-                "dlc-mu-split: adaptive has a lower μ-limited yaw-rate RMS error than ordinary",
-                false,
-            ),
-            (
-                "dlc-mu-split: adaptive has a lower μ-limited sideslip RMS error than ordinary",
-                true,
-            ),
-        ],
+fn the_holding_orderings_keep_holding_and_the_misses_are_the_documented_ones() {
+    let checks = checks();
+    let described: Vec<&str> = checks.iter().map(|(d, _)| d.as_str()).collect();
+    let mut expected: Vec<&str> = HOLDING.iter().chain(&MISSING).copied().collect();
+    let mut sorted = described.clone();
+    sorted.sort_unstable();
+    expected.sort_unstable();
+    assert_eq!(sorted, expected, "the twelve expected orderings");
+    for (description, holds) in &checks {
+        if HOLDING.contains(&description.as_str()) {
+            assert!(holds, "no longer holds: {description}");
+        } else {
+            assert!(
+                !holds,
+                "now holds: {description}. Update the README's comparison table, its note on \
+                 the μ-split and joint road, and MISSING/HOLDING here."
+            );
+        }
+    }
+}
+
+/// Mean of the correction K over the graded span of a run.
+fn mean_correction(run: &Run, scenario: &str) -> f64 {
+    let scenario = sim::scenario(scenario, &Overrides::default()).expect("built-in scenario");
+    let (x0, x1) = scenario.course.graded_span();
+    let ks: Vec<f64> = run
+        .trace
+        .samples
+        .iter()
+        .filter(|s| s.x >= x0 && s.x <= x1)
+        .map(|s| s.command.correction)
+        .collect();
+    assert!(!ks.is_empty(), "the graded span has samples");
+    ks.iter().sum::<f64>() / ks.len() as f64
+}
+
+/// The μ-split miss: neither reference is limited by μ there, so both strategies track the
+/// same γ_des, and adaptive's yaw-rate error comes from its correction K (Table 1 puts K off 1
+/// at a zero stability index on every μ row but Z): with K fixed at 1 it ties ordinary.
+#[test]
+fn mu_split_yaw_rate_miss_is_the_correction_k() {
+    let scenario = "dlc-mu-split";
+    let ordinary = run(&strategy("ordinary"), scenario);
+    let adaptive = run(&strategy("adaptive"), scenario);
+    let no_correction = run(&strategy("ablation/no-correction"), scenario);
+    for (name, r) in [("ordinary", &ordinary), ("adaptive", &adaptive)] {
+        let peak = peak_yaw_demand_ratio(r);
+        assert!(
+            peak < 1.0,
+            "{name}'s μ limits bind on the μ-split: peak demand {peak}"
+        );
+    }
+    let k = mean_correction(&adaptive, scenario);
+    assert!(
+        (k - 1.0).abs() > 0.01,
+        "adaptive's mean K on the μ-split is {k}, no longer off 1"
+    );
+    let (eo, ek) = (
+        ordinary.metrics.yaw_rate_rms_error,
+        no_correction.metrics.yaw_rate_rms_error,
+    );
+    assert!(
+        (ek - eo).abs() <= 0.01 * eo,
+        "with K = 1 adaptive no longer ties ordinary's yaw-rate error: {ek} against {eo}"
+    );
+    assert!(
+        no_correction.metrics.sideslip_rms_error > adaptive.metrics.sideslip_rms_error,
+        "K no longer buys adaptive its lower sideslip error on the μ-split"
     );
 }
 
+/// The joint-road misses: ordinary's reference is limited for the design road (μ 1), so on
+/// μ 0.2 it asks for several times the yaw rate the road carries and its yaw moment slides
+/// the rear axle, while adaptive's μ-limited reference stays near what the road carries.
+/// Ordinary with the same limits at a design μ of 0.3 completes.
 #[test]
-fn dlc_joint_orderings() {
-    assert_outcomes(
-        "dlc-joint",
-        &[
-            (
-                "dlc-joint: adaptive has a lower μ-limited yaw-rate RMS error than ordinary",
-                true,
-            ),
-            (
-                "dlc-joint: adaptive has a lower μ-limited sideslip RMS error than ordinary",
-                true,
-            ),
-            (
-                "dlc-joint: ordinary has a lower max |β| than speed-only",
-                false,
-            ),
-            (
-                "dlc-joint: adaptive has a lower max |β| than speed-only",
-                true,
-            ),
-            // FIXME: ordinary's μ-free limits ask for a yaw rate that μ 0.2 cannot carry and
-            // its yaw moment spins the car; the acceptance expects stable recovery.
-            ("dlc-joint: ordinary completes (stable recovery)", false),
-            ("dlc-joint: adaptive completes (stable recovery)", true),
-        ],
+fn joint_road_misses_are_the_mu_blind_reference() {
+    let scenario = "dlc-joint";
+    let ordinary_text = strategy("ordinary");
+    let ordinary = run(&ordinary_text, scenario);
+    let adaptive = run(&strategy("adaptive"), scenario);
+    let (po, pa) = (
+        peak_yaw_demand_ratio(&ordinary),
+        peak_yaw_demand_ratio(&adaptive),
     );
-}
-
-#[test]
-fn split_mu_braking_orderings() {
-    assert_outcomes(
-        "split-mu-braking",
-        &[
-            (
-                "split-mu-braking: ordinary has a lower max |β| than speed-only",
-                true,
-            ),
-            (
-                "split-mu-braking: adaptive has a lower max |β| than speed-only",
-                true,
-            ),
-            (
-                "split-mu-braking: ordinary completes (stable recovery)",
-                true,
-            ),
-            (
-                "split-mu-braking: adaptive completes (stable recovery)",
-                true,
-            ),
-        ],
+    assert!(
+        po > 2.0,
+        "ordinary's peak yaw-rate demand is {po} of the road's"
+    );
+    assert!(
+        pa <= 1.0,
+        "adaptive's peak yaw-rate demand is {pa} of the road's"
+    );
+    let rear_slip = |r: &Run| {
+        r.trace
+            .samples
+            .iter()
+            .map(|s| s.sensors.alpha[2].abs().max(s.sensors.alpha[3].abs()))
+            .fold(0.0, f64::max)
+    };
+    assert!(
+        rear_slip(&ordinary) > 2.0 * rear_slip(&adaptive),
+        "ordinary's rear slip {} against adaptive's {}",
+        rear_slip(&ordinary),
+        rear_slip(&adaptive)
+    );
+    let lowered = with_design_mu(&ordinary_text, 0.3).expect("ordinary has μ-free limits");
+    let lowered = run(&lowered, scenario);
+    assert!(
+        lowered.metrics.completed,
+        "ordinary at a design μ of 0.3 no longer completes the joint road"
+    );
+    assert!(
+        lowered.metrics.max_abs_sideslip < ordinary.metrics.max_abs_sideslip / 4.0,
+        "a lower design μ no longer tames ordinary's sideslip: {} against {}",
+        lowered.metrics.max_abs_sideslip,
+        ordinary.metrics.max_abs_sideslip
     );
 }
