@@ -1,4 +1,5 @@
-//! `yawc eval`: CSV in, CSV out, bit-identical to the interpreter; located errors.
+//! `yawc eval`: CSV in, CSV out, bit-identical to the interpreter and to the generated
+//! systems; located errors.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -34,8 +35,21 @@ fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
+/// The generated `infer` of each two-input system of `adaptive` (compiled in by
+/// `yawc-strategies`): an implementation independent of the interpreter `yawc eval` runs.
+fn generated_adaptive(system: &str) -> fn(f64, f64) -> f64 {
+    use yawc_strategies::adaptive;
+    match system {
+        "correction" => adaptive::correction::infer,
+        "dkp" => adaptive::dkp::infer,
+        "dki" => adaptive::dki::infer,
+        "dkd" => adaptive::dkd::infer,
+        other => panic!("adaptive has no two-input system {other}"),
+    }
+}
+
 #[test]
-fn every_fuzzy_system_matches_the_interpreter_bit_for_bit() {
+fn every_fuzzy_system_matches_the_interpreter_and_the_generated_code_bit_for_bit() {
     let path = strategy_path("adaptive.yaw");
     let source = std::fs::read_to_string(&path).unwrap();
     let strategy = yawc_dsl::compile(&source).expect("adaptive.yaw compiles");
@@ -79,6 +93,13 @@ fn every_fuzzy_system_matches_the_interpreter_bit_for_bit() {
                 printed.to_bits(),
                 direct.to_bits(),
                 "{}: {row:?}",
+                system.name
+            );
+            let generated = generated_adaptive(&system.name)(row[0], row[1]);
+            assert_eq!(
+                printed.to_bits(),
+                generated.to_bits(),
+                "{} against the generated code: {row:?}",
                 system.name
             );
             let [lo, hi] = system.output.range;

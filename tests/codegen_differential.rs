@@ -272,6 +272,9 @@ fn ordinary_fuzzy_systems_match_the_general_kernel() {
 fn fixture_fuzzy_systems_match_the_general_kernel() {
     let source = std::fs::read_to_string(fixture_path("shapes.yaw")).expect("shapes.yaw");
     use yawc_strategies::codegen_fixtures::shapes;
+    // `correction` has gaussian terms, so its generated `infer` calls the general kernel
+    // (the path the interpreter takes too) on the `SYSTEM` tables the generator emitted:
+    // here the comparison checks those tables, not a second implementation.
     check_one_input_system(&source, "correction", shapes::correction::infer);
     check_one_input_system(&source, "dkp", shapes::dkp::infer);
     check_two_input_system(&source, "dkd", shapes::dkd::infer);
