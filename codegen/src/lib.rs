@@ -130,10 +130,10 @@
 //! two terms are constants the compiler folds into their formulas.
 //!
 //! Timed in rounds of back-to-back windows, which a drifting host cannot skew (the bench's
-//! `adaptive_step_paired_x1000` line; nine runs over three days on a 2.0 GHz host), the step is
-//! 13.3–15.2× the interpreter's speed; in seven of them the fuzzy systems were 49–57 % of it and
-//! the interpreter over the rest of the step was 28–34×. A 20× step would need the fuzzy systems
-//! 2.0–2.6× faster; their
+//! `adaptive_step_paired_x1000` line; eleven runs over four days on a 2.0 GHz host), the step is
+//! 13.3–15.5× the interpreter's speed; in nine of them the fuzzy systems were 49–57 % of it and
+//! the interpreter over the rest of the step was 27.8–34×. A 20× step would need the fuzzy
+//! systems 1.8–2.6× faster; their
 //! centroids take about 13 cycles per block of four samples (6.5 ns at 2.0 GHz, the call's
 //! set-up included), on SSE2 and with the lane sums the interpreter's bits fix.
 //!
