@@ -6,7 +6,7 @@ use interp_support::*;
 use proptest::prelude::*;
 use yawc_dsl::ir::{Allocation, Defuzzifier, Solver, Strategy};
 use yawc_runtime::allocation::{friction_torque_limit, MotorEnvelope};
-use yawc_runtime::interp::Interpreter;
+use yawc_runtime::interp::{motor_envelope, Interpreter};
 use yawc_runtime::{Controller, Sensors};
 
 /// Mostly plausible values, sometimes wild, sometimes not finite.
@@ -80,12 +80,7 @@ fn hand_built() -> Vec<Strategy> {
 }
 
 fn motor_of(strategy: &Strategy) -> MotorEnvelope {
-    let m = &strategy.vehicle.motor;
-    MotorEnvelope {
-        peak_torque: m.peak_torque,
-        peak_power: m.peak_power,
-        max_speed: m.max_speed,
-    }
+    motor_envelope(&strategy.vehicle.motor)
 }
 
 proptest! {

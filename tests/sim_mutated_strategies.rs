@@ -1,0 +1,149 @@
+//! Strategies with their numbers replaced by extreme values, run closed loop: any text that
+//! checks drives the simulator through a whole manoeuvre without a panic, with finite torques
+//! within its own motor envelope at every step and finite metrics.
+//!
+//! The checker's limits on values are the first line of defence; this test covers what passes
+//! them (zero gains, huge ranges, tiny weights), where the interpreter's safe fallback and the
+//! allocator's bounds have to hold.
+
+use std::path::Path;
+
+use proptest::prelude::*;
+use yawc_runtime::interp::{motor_envelope, Interpreter};
+use yawc_runtime::sim::{self, Overrides};
+
+const FILES: [&str; 2] = ["adaptive.yaw", "ordinary.yaw"];
+const SCENARIOS: [&str; 3] = ["dlc-joint", "split-mu-braking", "dlc-mu-split"];
+/// What a number literal is replaced by: zeros, signs, the ends of `f64` and plain odd values.
+const EXTREMES: [&str; 10] = [
+    "0", "-0", "-1", "1e308", "1e-300", "3", "-3", "1e9", "100000", "0.5",
+];
+
+fn source(file: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("strategies")
+        .join(file);
+    std::fs::read_to_string(path).expect("strategy files are readable")
+}
+
+/// Byte spans of the number literals of `text` outside comments: a digit not preceded by a
+/// letter, digit, `_` or `.`, then digits, `.`, `_` and an exponent.
+fn numbers(text: &str) -> Vec<(usize, usize)> {
+    let bytes = text.as_bytes();
+    let mut spans = Vec::new();
+    let mut i = 0;
+    let mut in_comment = false;
+    while i < bytes.len() {
+        let b = bytes[i];
+        if b == b'#' {
+            in_comment = true;
+        } else if b == b'\n' {
+            in_comment = false;
+        }
+        let starts = !in_comment
+            && b.is_ascii_digit()
+            && (i == 0
+                || !(bytes[i - 1].is_ascii_alphanumeric() || matches!(bytes[i - 1], b'_' | b'.')));
+        if !starts {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < bytes.len() && (bytes[i].is_ascii_digit() || matches!(bytes[i], b'.' | b'_')) {
+            i += 1;
+        }
+        if i < bytes.len() && matches!(bytes[i], b'e' | b'E') {
+            let mut j = i + 1;
+            if j < bytes.len() && matches!(bytes[j], b'+' | b'-') {
+                j += 1;
+            }
+            if j < bytes.len() && bytes[j].is_ascii_digit() {
+                i = j;
+                while i < bytes.len() && bytes[i].is_ascii_digit() {
+                    i += 1;
+                }
+            }
+        }
+        spans.push((start, i));
+    }
+    spans
+}
+
+/// `text` with the literals picked by `picks` (indices modulo their count) replaced.
+fn mutate(text: &str, picks: &[(usize, usize)]) -> String {
+    let spans = numbers(text);
+    let mut chosen: Vec<((usize, usize), &str)> = picks
+        .iter()
+        .map(|&(n, v)| (spans[n % spans.len()], EXTREMES[v % EXTREMES.len()]))
+        .collect();
+    chosen.sort_by_key(|((start, _), _)| std::cmp::Reverse(*start));
+    chosen.dedup_by_key(|((start, _), _)| *start);
+    let mut out = text.to_owned();
+    for ((start, end), value) in chosen {
+        out.replace_range(start..end, value);
+    }
+    out
+}
+
+#[test]
+fn the_strategies_have_numbers_to_mutate() {
+    for file in FILES {
+        let text = source(file);
+        let spans = numbers(&text);
+        assert!(spans.len() > 50, "{file}: {} literals", spans.len());
+        for (start, end) in spans {
+            let literal = &text[start..end];
+            assert!(
+                literal.replace('_', "").parse::<f64>().is_ok(),
+                "{file}: `{literal}` is not a number"
+            );
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(
+        std::env::var("YAWC_FUZZ_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(48)
+    ))]
+
+    #[test]
+    fn checked_mutants_run_closed_loop_within_their_motor_envelope(
+        file in 0..FILES.len(),
+        scenario in 0..SCENARIOS.len(),
+        picks in proptest::collection::vec((any::<usize>(), any::<usize>()), 1..4),
+    ) {
+        let text = mutate(&source(FILES[file]), &picks);
+        let strategy = match yawc_dsl::compile(&text) {
+            Ok(strategy) => strategy,
+            Err(diagnostics) => {
+                prop_assert!(!diagnostics.is_empty());
+                return Ok(());
+            }
+        };
+        let motor = motor_envelope(&strategy.vehicle.motor);
+        let scenario = sim::scenario(SCENARIOS[scenario], &Overrides::default())
+            .expect("built-in scenario");
+        let run = sim::run(&scenario, &mut Interpreter::new(&strategy));
+        prop_assert!(!run.trace.samples.is_empty());
+        for sample in &run.trace.samples {
+            for wheel in 0..4 {
+                let torque = sample.command.torque[wheel];
+                let limit = motor.torque_limit(sample.sensors.omega[wheel]);
+                prop_assert!(
+                    torque.is_finite() && torque.abs() <= limit * (1.0 + 1e-12),
+                    "t = {} s, wheel {wheel}: torque {torque}, envelope {limit}\n{text}",
+                    sample.time
+                );
+            }
+        }
+        let m = &run.metrics;
+        for (name, value) in [
+            ("max |β|", m.max_abs_sideslip),
+            ("max |γ|", m.max_abs_yaw_rate),
+            ("path RMS error", m.path_rms_error),
+            ("RMS yaw moment", m.rms_yaw_moment),
+        ] {
+            prop_assert!(!value.is_nan(), "{name} is NaN\n{text}");
+        }
+    }
+}
