@@ -70,8 +70,10 @@ fn numbers(text: &str) -> Vec<(usize, usize)> {
     spans
 }
 
-/// `text` with the literals picked by `picks` (indices modulo their count) replaced.
-fn mutate(text: &str, picks: &[(usize, usize)]) -> String {
+/// `text` with the literals picked by `picks` (indices modulo their count) replaced, then the
+/// line `drop` (modulo the line count) removed if it is `Some`: a bound, a limit, a schedule
+/// point or a rule row gone.
+fn mutate(text: &str, picks: &[(usize, usize)], drop: Option<usize>) -> String {
     let spans = numbers(text);
     let mut chosen: Vec<((usize, usize), &str)> = picks
         .iter()
@@ -83,7 +85,20 @@ fn mutate(text: &str, picks: &[(usize, usize)]) -> String {
     for ((start, end), value) in chosen {
         out.replace_range(start..end, value);
     }
-    out
+    match drop {
+        Some(line) => {
+            let lines: Vec<&str> = out.lines().collect();
+            let line = line % lines.len();
+            let kept: Vec<&str> = lines
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != line)
+                .map(|(_, l)| *l)
+                .collect();
+            kept.join("\n") + "\n"
+        }
+        None => out,
+    }
 }
 
 #[test]
@@ -104,7 +119,7 @@ fn the_strategies_have_numbers_to_mutate() {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(
-        std::env::var("YAWC_FUZZ_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(48)
+        std::env::var("YAWC_FUZZ_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(64)
     ))]
 
     #[test]
@@ -112,8 +127,9 @@ proptest! {
         file in 0..FILES.len(),
         scenario in 0..SCENARIOS.len(),
         picks in proptest::collection::vec((any::<usize>(), any::<usize>()), 1..4),
+        drop in proptest::option::of(any::<usize>()),
     ) {
-        let text = mutate(&source(FILES[file]), &picks);
+        let text = mutate(&source(FILES[file]), &picks, drop);
         let strategy = match yawc_dsl::compile(&text) {
             Ok(strategy) => strategy,
             Err(diagnostics) => {
@@ -152,8 +168,9 @@ proptest! {
     fn checked_mutants_generate_deterministic_rust(
         file in 0..FILES.len(),
         picks in proptest::collection::vec((any::<usize>(), any::<usize>()), 1..4),
+        drop in proptest::option::of(any::<usize>()),
     ) {
-        let text = mutate(&source(FILES[file]), &picks);
+        let text = mutate(&source(FILES[file]), &picks, drop);
         let Ok((strategy, checked)) = yawc_dsl::check(&text) else {
             return Ok(());
         };
