@@ -27,21 +27,29 @@ fn source(file: &str) -> String {
     std::fs::read_to_string(path).expect("strategy files are readable")
 }
 
-/// Byte spans of the number literals of `text` outside comments: a digit not preceded by a
-/// letter, digit, `_` or `.`, then digits, `.`, `_` and an exponent.
+/// Byte spans of the number literals of `text` outside comments and strings, as the grammar's
+/// `number` rule reads them: a digit not preceded by a letter, digit, `_` or `.`, then digits
+/// with an optional fraction and exponent.
 fn numbers(text: &str) -> Vec<(usize, usize)> {
     let bytes = text.as_bytes();
+    let digits_from = |mut i: usize| {
+        while i < bytes.len() && bytes[i].is_ascii_digit() {
+            i += 1;
+        }
+        i
+    };
     let mut spans = Vec::new();
-    let mut i = 0;
-    let mut in_comment = false;
+    let (mut i, mut in_comment, mut in_string) = (0, false, false);
     while i < bytes.len() {
         let b = bytes[i];
-        if b == b'#' {
-            in_comment = true;
-        } else if b == b'\n' {
-            in_comment = false;
+        match b {
+            b'\n' => (in_comment, in_string) = (false, false),
+            b'#' if !in_string => in_comment = true,
+            b'"' if !in_comment => in_string = !in_string,
+            _ => {}
         }
         let starts = !in_comment
+            && !in_string
             && b.is_ascii_digit()
             && (i == 0
                 || !(bytes[i - 1].is_ascii_alphanumeric() || matches!(bytes[i - 1], b'_' | b'.')));
@@ -50,19 +58,14 @@ fn numbers(text: &str) -> Vec<(usize, usize)> {
             continue;
         }
         let start = i;
-        while i < bytes.len() && (bytes[i].is_ascii_digit() || matches!(bytes[i], b'.' | b'_')) {
-            i += 1;
+        i = digits_from(i);
+        if bytes.get(i) == Some(&b'.') {
+            i = digits_from(i + 1);
         }
-        if i < bytes.len() && matches!(bytes[i], b'e' | b'E') {
-            let mut j = i + 1;
-            if j < bytes.len() && matches!(bytes[j], b'+' | b'-') {
-                j += 1;
-            }
-            if j < bytes.len() && bytes[j].is_ascii_digit() {
-                i = j;
-                while i < bytes.len() && bytes[i].is_ascii_digit() {
-                    i += 1;
-                }
+        if matches!(bytes.get(i), Some(b'e' | b'E')) {
+            let sign = usize::from(matches!(bytes.get(i + 1), Some(b'+' | b'-')));
+            if bytes.get(i + 1 + sign).is_some_and(u8::is_ascii_digit) {
+                i = digits_from(i + 1 + sign);
             }
         }
         spans.push((start, i));
@@ -87,15 +90,9 @@ fn mutate(text: &str, picks: &[(usize, usize)], drop: Option<usize>) -> String {
     }
     match drop {
         Some(line) => {
-            let lines: Vec<&str> = out.lines().collect();
-            let line = line % lines.len();
-            let kept: Vec<&str> = lines
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| *i != line)
-                .map(|(_, l)| *l)
-                .collect();
-            kept.join("\n") + "\n"
+            let mut lines: Vec<&str> = out.lines().collect();
+            lines.remove(line % lines.len());
+            lines.join("\n") + "\n"
         }
         None => out,
     }
@@ -110,7 +107,7 @@ fn the_strategies_have_numbers_to_mutate() {
         for (start, end) in spans {
             let literal = &text[start..end];
             assert!(
-                literal.replace('_', "").parse::<f64>().is_ok(),
+                literal.parse::<f64>().is_ok(),
                 "{file}: `{literal}` is not a number"
             );
         }
@@ -160,7 +157,7 @@ proptest! {
             ("path RMS error", m.path_rms_error),
             ("RMS yaw moment", m.rms_yaw_moment),
         ] {
-            prop_assert!(!value.is_nan(), "{name} is NaN\n{text}");
+            prop_assert!(value.is_finite(), "{name} is {value}\n{text}");
         }
     }
 

@@ -12,8 +12,8 @@ use std::path::Path;
 
 use yawc_dsl::ir::Strategy;
 use yawc_runtime::interp::Interpreter;
-use yawc_runtime::report::{orderings, peak_yaw_demand_ratio, with_design_mu};
-use yawc_runtime::sim::{self, Metrics, Overrides, Run};
+use yawc_runtime::report::{orderings, with_design_mu, RunFacts};
+use yawc_runtime::sim::{self, Metrics, Overrides, Run, Scenario};
 
 /// The orderings that hold on the yawc plant: each must keep holding.
 const HOLDING: [&str; 9] = [
@@ -44,9 +44,12 @@ fn strategy(file: &str) -> Strategy {
     yawc_dsl::compile(&text).expect("strategy files check cleanly")
 }
 
-fn run(strategy: &Strategy, scenario: &str) -> Run {
-    let scenario = sim::scenario(scenario, &Overrides::default()).expect("built-in scenario");
-    sim::run(&scenario, &mut Interpreter::new(strategy))
+fn scenario(name: &str) -> Scenario {
+    sim::scenario(name, &Overrides::default()).expect("built-in scenario")
+}
+
+fn run(strategy: &Strategy, scenario_name: &str) -> Run {
+    sim::run(&scenario(scenario_name), &mut Interpreter::new(strategy))
 }
 
 /// Every expected ordering of the three scenarios with the paper's expectations, in order.
@@ -98,38 +101,24 @@ fn the_holding_orderings_keep_holding_and_the_misses_are_the_documented_ones() {
     }
 }
 
-/// Mean of the correction K over the graded span of a run.
-fn mean_correction(run: &Run, scenario: &str) -> f64 {
-    let scenario = sim::scenario(scenario, &Overrides::default()).expect("built-in scenario");
-    let (x0, x1) = scenario.course.graded_span();
-    let ks: Vec<f64> = run
-        .trace
-        .samples
-        .iter()
-        .filter(|s| s.x >= x0 && s.x <= x1)
-        .map(|s| s.command.correction)
-        .collect();
-    assert!(!ks.is_empty(), "the graded span has samples");
-    ks.iter().sum::<f64>() / ks.len() as f64
-}
-
 /// The μ-split miss: neither reference is limited by μ there, so both strategies track the
 /// same γ_des, and adaptive's yaw-rate error comes from its correction K (Table 1 puts K off 1
 /// at a zero stability index on every μ row but Z): with K fixed at 1 it ties ordinary.
 #[test]
 fn mu_split_yaw_rate_miss_is_the_correction_k() {
-    let scenario = "dlc-mu-split";
-    let ordinary = run(&strategy("ordinary"), scenario);
-    let adaptive = run(&strategy("adaptive"), scenario);
-    let no_correction = run(&strategy("ablation/no-correction"), scenario);
-    for (name, r) in [("ordinary", &ordinary), ("adaptive", &adaptive)] {
-        let peak = peak_yaw_demand_ratio(r);
+    let name = "dlc-mu-split";
+    let ordinary = run(&strategy("ordinary"), name);
+    let adaptive = run(&strategy("adaptive"), name);
+    let no_correction = run(&strategy("ablation/no-correction"), name);
+    let course = scenario(name);
+    for (label, r) in [("ordinary", &ordinary), ("adaptive", &adaptive)] {
+        let peak = RunFacts::of(r, &course).peak_demand;
         assert!(
             peak < 1.0,
-            "{name}'s μ limits bind on the μ-split: peak demand {peak}"
+            "{label}'s μ limits bind on the μ-split: peak demand {peak}"
         );
     }
-    let k = mean_correction(&adaptive, scenario);
+    let k = RunFacts::of(&adaptive, &course).k_mean;
     assert!(
         (k - 1.0).abs() > 0.01,
         "adaptive's mean K on the μ-split is {k}, no longer off 1"
@@ -154,37 +143,33 @@ fn mu_split_yaw_rate_miss_is_the_correction_k() {
 /// Ordinary with the same limits at a design μ of 0.3 completes.
 #[test]
 fn joint_road_misses_are_the_mu_blind_reference() {
-    let scenario = "dlc-joint";
+    let name = "dlc-joint";
     let ordinary_text = strategy("ordinary");
-    let ordinary = run(&ordinary_text, scenario);
-    let adaptive = run(&strategy("adaptive"), scenario);
-    let (po, pa) = (
-        peak_yaw_demand_ratio(&ordinary),
-        peak_yaw_demand_ratio(&adaptive),
+    let ordinary = run(&ordinary_text, name);
+    let adaptive = run(&strategy("adaptive"), name);
+    let course = scenario(name);
+    let (o, a) = (
+        RunFacts::of(&ordinary, &course),
+        RunFacts::of(&adaptive, &course),
     );
     assert!(
-        po > 2.0,
-        "ordinary's peak yaw-rate demand is {po} of the road's"
+        o.peak_demand > 2.0,
+        "ordinary's peak yaw-rate demand is {} of the road's",
+        o.peak_demand
     );
     assert!(
-        pa <= 1.0,
-        "adaptive's peak yaw-rate demand is {pa} of the road's"
+        a.peak_demand <= 1.0,
+        "adaptive's peak yaw-rate demand is {} of the road's",
+        a.peak_demand
     );
-    let rear_slip = |r: &Run| {
-        r.trace
-            .samples
-            .iter()
-            .map(|s| s.sensors.alpha[2].abs().max(s.sensors.alpha[3].abs()))
-            .fold(0.0, f64::max)
-    };
     assert!(
-        rear_slip(&ordinary) > 2.0 * rear_slip(&adaptive),
-        "ordinary's rear slip {} against adaptive's {}",
-        rear_slip(&ordinary),
-        rear_slip(&adaptive)
+        o.rear_slip_max > 2.0 * a.rear_slip_max,
+        "ordinary's rear slip {} rad against adaptive's {} rad",
+        o.rear_slip_max,
+        a.rear_slip_max
     );
     let lowered = with_design_mu(&ordinary_text, 0.3).expect("ordinary has μ-free limits");
-    let lowered = run(&lowered, scenario);
+    let lowered = run(&lowered, name);
     assert!(
         lowered.metrics.completed,
         "ordinary at a design μ of 0.3 no longer completes the joint road"

@@ -1064,20 +1064,30 @@ fn design_mu_finding(
     ))
 }
 
-/// What one run did, for the explanations: the correction K over the graded span, the peak
-/// yaw-rate demand over what the road carries, and the lowest μ under the car.
-struct RunFacts<'a> {
-    metrics: &'a Metrics,
-    k_mean: f64,
-    k_min: f64,
-    k_max: f64,
-    peak_demand: f64,
-    mu_min: f64,
-    rear_slip_max: f64,
+/// What one run did, as the report's explanations of the orderings that do not hold give it
+/// (and `tests/report_orderings.rs` pins): the correction K, the lowest μ under the car and the
+/// rear slip angles over the graded span, and the peak yaw-rate demand over what the road
+/// carries over the whole run.
+pub struct RunFacts<'a> {
+    /// The run's grading.
+    pub metrics: &'a Metrics,
+    /// Mean of the correction K over the graded span (1 when the span has no sample).
+    pub k_mean: f64,
+    /// Smallest K over the graded span.
+    pub k_min: f64,
+    /// Largest K over the graded span.
+    pub k_max: f64,
+    /// [`peak_yaw_demand_ratio`] of the run.
+    pub peak_demand: f64,
+    /// Lowest mean μ under the wheels over the graded span.
+    pub mu_min: f64,
+    /// Largest rear slip angle |α| (rad) over the graded span.
+    pub rear_slip_max: f64,
 }
 
 impl<'a> RunFacts<'a> {
-    fn of(run: &'a Run, scenario: &Scenario) -> Self {
+    /// The facts of `run`, a run of `scenario`.
+    pub fn of(run: &'a Run, scenario: &Scenario) -> Self {
         let (x0, x1) = scenario.course.graded_span();
         let graded = || {
             run.trace
