@@ -85,16 +85,14 @@ fn wheel_limit(bounds: &Bounds) -> TokenStream {
     }
     if bounds.friction {
         body.extend(quote! {
-            let friction = friction_torque_limit(
+            limit = friction_tightened(
+                limit,
                 sensors.mu[#i],
                 sensors.fz[#i],
                 sensors.alpha[#i],
                 TYRE_STIFFNESS[#i],
                 WHEEL_RADIUS,
             );
-            if friction < limit {
-                limit = friction;
-            }
         });
     }
     quote! {

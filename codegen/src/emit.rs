@@ -53,7 +53,7 @@ const ROOT_RESERVED: &[&str] = &[
     "cost_weights",
     "workload_weights",
     "try_solve_active_set",
-    "friction_torque_limit",
+    "friction_tightened",
     "pid_output",
     "tuned_gains",
 ];
@@ -69,7 +69,7 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
     let mut out = quote! {
         #[allow(unused_imports)]
         use yawc_runtime::allocation::{
-            cost_weights, demand_residual, equal_split, fallback_torques, friction_torque_limit, try_solve_active_set, workload_weights,
+            cost_weights, demand_residual, equal_split, fallback_torques, friction_tightened, try_solve_active_set, workload_weights,
             ActiveSetState, BoundsConfig, MotorEnvelope, Problem, WheelInputs, Weights,
         };
         #[allow(unused_imports)]

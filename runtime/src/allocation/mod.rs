@@ -144,6 +144,51 @@ pub fn friction_torque_limit(mu: f64, fz: f64, alpha: f64, stiffness: f64, radiu
     }
 }
 
+/// `limit` tightened by the friction ellipse (eq 9): [`friction_torque_limit`] if it is below
+/// `limit`, else `limit`, bit for bit, but without the arctangent and the square root when the
+/// ellipse cannot bind.
+///
+/// Eq 10's lateral force never exceeds `|K_α α|` (`|atan z| ≤ |z|`) or `μF_z` (`atan < π/2`),
+/// so the friction limit is at least `R √((μF_z)² − min(|K_α α|, μF_z)²)`. When `(limit / R)²`
+/// is below that radicand by more than `10⁻⁹ (μF_z)²`, the computed friction limit is above
+/// `limit` too: every rounding on the way (of `atan`, the products, the difference and the
+/// root) moves it by a few units in the last place of `(μF_z)²`, some 10⁻¹⁵ of it, far inside
+/// that margin. `limit` is then the answer, as the full comparison would give. The shortcut is
+/// taken only for capacities `μF_z` within 10^±100 (no overflow or subnormal squares) and a
+/// positive finite `radius`; otherwise, and whenever it is not certain, the full formula runs.
+/// `limit` is not NaN (an infinite `limit` never takes the shortcut). On the paper's car the
+/// motor envelope is the tighter bound on high-μ ground, which is where this saves the work.
+#[inline]
+pub fn friction_tightened(
+    limit: f64,
+    mu: f64,
+    fz: f64,
+    alpha: f64,
+    stiffness: f64,
+    radius: f64,
+) -> f64 {
+    let capacity = mu * fz;
+    if capacity > 1e-100 && capacity < 1e100 && radius > 0.0 && radius < f64::INFINITY {
+        let lateral_bound = libm::fabs(stiffness * alpha);
+        let lateral_bound = if lateral_bound < capacity {
+            lateral_bound
+        } else {
+            capacity
+        };
+        let needed = limit / radius;
+        let squared = capacity * capacity;
+        if needed * needed < (squared - lateral_bound * lateral_bound) - 1e-9 * squared {
+            return limit;
+        }
+    }
+    let friction = friction_torque_limit(mu, fz, alpha, stiffness, radius);
+    if friction < limit {
+        friction
+    } else {
+        limit
+    }
+}
+
 /// What the allocator reads from the sensors, per wheel, order fl fr rl rr.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WheelInputs {
@@ -185,16 +230,14 @@ pub fn wheel_bounds(config: &BoundsConfig, wheels: &WheelInputs) -> ([f64; WHEEL
             }
         }
         if config.friction_bound {
-            let friction = friction_torque_limit(
+            limit = friction_tightened(
+                limit,
                 wheels.mu[i],
                 wheels.fz[i],
                 wheels.alpha[i],
                 config.tyre_stiffness[i],
                 config.wheel_radius,
             );
-            if friction < limit {
-                limit = friction;
-            }
         }
         lower[i] = -limit;
         upper[i] = limit;
