@@ -204,14 +204,15 @@ fn fuzzy_inputs(prefix: &[Sensors], trace: &[Sensors]) -> Vec<(f64, f64, f64, f6
 }
 
 /// The generated step's four fuzzy systems (input cells, rule firing and centroids) on each of
-/// `inputs`.
+/// `inputs`, called as the step calls them: the three Δk systems on one set of input cells.
 fn fuzzy_systems(inputs: &[(f64, f64, f64, f64)]) {
     use yawc_strategies::adaptive as generated;
     for &(stability, mu, error, rate) in inputs {
         black_box(generated::correction::infer(black_box(stability), mu));
-        black_box(generated::dkp::infer(black_box(error), rate));
-        black_box(generated::dki::infer(black_box(error), rate));
-        black_box(generated::dkd::infer(black_box(error), rate));
+        let cells = generated::dkp::cells(black_box(error), rate);
+        black_box(generated::dkp::infer_cells(cells));
+        black_box(generated::dki::infer_cells(cells));
+        black_box(generated::dkd::infer_cells(cells));
     }
 }
 

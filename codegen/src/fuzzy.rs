@@ -37,6 +37,14 @@
 //!    (A `const fn` cannot evaluate a gaussian's `exp`, so a centroid system with a gaussian
 //!    output term takes the general path below.)
 //!
+//! A specialised module has three entry points: `cells` (steps 1–2, `None` when an input is
+//! NaN), `infer_cells` (steps 3–5 on those cells, NaN on `None`) and `infer` (the two in turn).
+//! The controller's step calls `cells` once for the systems whose inputs have the same
+//! scalings and cell functions and are read from the same expressions — the three Δk systems
+//! of Table 2 on `e` and `ec` — and `infer_cells` for each of them: the values are the ones
+//! each `infer` would compute again (pure functions of the same inputs), so the saving costs no
+//! bit.
+//!
 //! Each skipped quantity is exactly zero in the general evaluation, and adding or taking the
 //! maximum with an exact zero does not change a `f64` partial sum (one that starts at +0 can
 //! never become −0, since a rounded sum of non-zero values that cancels is +0). A term that
@@ -271,6 +279,17 @@ fn samples_key(universe: [f64; 2], resolution: u32, terms: &[Membership]) -> Vec
 pub struct Emitted {
     pub module: Ident,
     pub tokens: TokenStream,
+    /// For a specialised system, how `step` can share its input cells (`None`: call `infer`).
+    pub cells: Option<Cells>,
+}
+
+/// A specialised system's `cells` function, as `step` uses it: two calls on the same input
+/// expressions whose keys are equal compute the same cells, so `step` binds them once.
+pub struct Cells {
+    /// The scaling and the cell function of each input, by the module that owns them.
+    pub key: String,
+    /// The `step` local that holds them (named by the crate-root namer, so it is unique).
+    pub local: Ident,
 }
 
 fn and_const(op: AndOp) -> TokenStream {
@@ -331,6 +350,8 @@ pub fn fuzzy_module(
     let mut names = Namer::new();
     for reserved in [
         "infer",
+        "cells",
+        "infer_cells",
         "SYSTEM",
         "AND",
         "IMPLICATION",
@@ -366,17 +387,19 @@ pub fn fuzzy_module(
             .all(|t| !matches!(t.membership, Membership::Gaussian { .. })),
         Defuzzifier::WeightedAverage => true,
     };
-    let body = match (grid(system), chains) {
+    let (body, cells) = match (grid(system), chains) {
         (Some(layout), Some(chains)) if tabulable => {
             needs.chain = true;
             if matches!(system.defuzzifier, Defuzzifier::Centroid { .. }) {
                 needs.centroid = true;
             }
-            specialised(
+            let (body, key) = specialised(
                 system, &module, layout, &chains, &args, &mut names, root, needs,
-            )?
+            )?;
+            let local = root.ident(&format!("{}_cells", system.name), Case::Snake);
+            (body, Some(Cells { key, local }))
         }
-        _ => general(system, &args, &mut names)?,
+        _ => (general(system, &args, &mut names)?, None),
     };
     let tokens = quote! {
         #doc
@@ -386,7 +409,11 @@ pub fn fuzzy_module(
             #body
         }
     };
-    Ok(Emitted { module, tokens })
+    Ok(Emitted {
+        module,
+        tokens,
+        cells,
+    })
 }
 
 fn scaling_const(range: [f64; 2], universe: [f64; 2]) -> TokenStream {
@@ -677,7 +704,7 @@ fn centre_items(system: &FuzzySystem, names: &mut Namer) -> (TokenStream, Vec<Id
     (items, idents)
 }
 
-/// The specialised module body (see the module docs).
+/// The specialised module body (see the module docs), and the key of its input cells ([`Cells`]).
 #[allow(clippy::too_many_arguments)]
 fn specialised(
     system: &FuzzySystem,
@@ -688,7 +715,7 @@ fn specialised(
     names: &mut Namer,
     root: &mut Namer,
     needs: &mut Needs,
-) -> Result<TokenStream, Error> {
+) -> Result<(TokenStream, String), Error> {
     let inputs: Vec<InputItems> = (0..system.inputs.len())
         .map(|k| shared_input_items(system, module, k, &chains[k], names, needs))
         .collect();
@@ -780,23 +807,39 @@ fn specialised(
         const RULES: #table_type = #table_value;
     });
 
-    // The body of `infer`.
+    // `cells`, and the body of `infer_cells`.
     let nan_checks = args.iter().map(|a| quote!(#a.is_nan()));
-    let mut body = quote! {
-        if #(#nan_checks)||* {
-            return f64::NAN;
+    let cell_exprs = inputs
+        .iter()
+        .enumerate()
+        .map(|(k, input)| input.cell(&args[k], module));
+    let n_inputs = Literal::usize_unsuffixed(args.len());
+    let cells_type = quote!(Option<[(usize, [f64; 2]); #n_inputs]>);
+    let cells_doc = format!(
+        " The cell of each input of `{}` and the memberships of its two terms, as `infer` \
+         computes them; `None` if any input is NaN. Systems whose inputs have the same scalings \
+         and cell functions compute the same cells: the controller's step computes them once \
+         for all of them.",
+        system.name
+    );
+    let cells_fn = quote! {
+        #[doc = #cells_doc]
+        pub fn cells(#(#args: f64),*) -> #cells_type {
+            if #(#nan_checks)||* {
+                return None;
+            }
+            Some([#(#cell_exprs),*])
         }
     };
     let cell_locals: Vec<(Ident, Ident)> = (0..args.len())
         .map(|k| (format_ident!("k{}", k), format_ident!("mu{}", k)))
         .collect();
-    for (k, input) in inputs.iter().enumerate() {
-        let (index, degrees) = &cell_locals[k];
-        let cell = input.cell(&args[k], module);
-        body.extend(quote! {
-            let (#index, #degrees) = #cell;
-        });
-    }
+    let patterns = cell_locals.iter().map(|(k, mu)| quote!((#k, #mu)));
+    let mut body = quote! {
+        let Some([#(#patterns),*]) = cells else {
+            return f64::NAN;
+        };
+    };
     // The fired rules, in rule order (row-major in the table), with their strengths.
     let mut fired = Vec::new();
     match layout {
@@ -916,13 +959,34 @@ fn specialised(
             ));
         }
     }
-    Ok(quote! {
+    let infer_cells_doc = format!(
+        " Evaluates `{}` on the input cells `cells` gives (NaN when it gives none).",
+        system.name
+    );
+    let key = inputs
+        .iter()
+        .map(|input| {
+            let (scaling, cell) = (&input.scaling, &input.cell);
+            format!(
+                "{}::{} {}::{}",
+                scaling.module, scaling.ident, cell.module, cell.ident
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    let tokens = quote! {
         #items
-        #[doc = #infer_doc]
-        pub fn infer(#(#args: f64),*) -> f64 {
+        #cells_fn
+        #[doc = #infer_cells_doc]
+        pub fn infer_cells(cells: #cells_type) -> f64 {
             #body
         }
-    })
+        #[doc = #infer_doc]
+        pub fn infer(#(#args: f64),*) -> f64 {
+            infer_cells(cells(#(#args),*))
+        }
+    };
+    Ok((tokens, key))
 }
 
 /// The general module body: the system as a kernel `FuzzySystem` constant.
@@ -1035,7 +1099,9 @@ pub fn centroid_support() -> TokenStream {
 
         /// The activation of every output term from the (at most four) fired rules of a
         /// two-input rule table: the rule in cell `(k_row + r, k_column + c)` fires with
-        /// `and(μ_row[r], μ_column[c])`, aggregated by max per consequent term.
+        /// `and(μ_row[r], μ_column[c])`, aggregated by max per consequent term. Inlined into
+        /// each system, where the rule table and the AND are constants.
+        #[inline]
         fn fire<const R: usize, const C: usize, const T: usize>(
             rules: &[[usize; C]; R],
             (k_row, mu_row): (usize, [f64; 2]),

@@ -262,14 +262,47 @@ mod tests {
         assert_eq!(text.matches("pub fn e_cell(").count(), 1);
         assert_eq!(text.matches("pub fn ec_cell(").count(), 0);
         assert_eq!(text.matches("pub const EC: Scaling").count(), 1);
-        assert!(text.contains("= e_cell(scale_input(ec, &EC));"), "{text}");
+        assert!(text.contains(" e_cell(scale_input(ec, &EC))"), "{text}");
         assert_eq!(
-            text.matches("= super::dkp::e_cell(scale_input(ec, &super::dkp::EC));")
+            text.matches("super::dkp::e_cell(scale_input(ec, &super::dkp::EC))")
                 .count(),
             2
         );
         // `stability` and `mu` of the correction differ in universe: a cell function each.
         assert!(text.contains("pub fn mu_cell("), "{text}");
+    }
+
+    #[test]
+    fn systems_on_the_same_inputs_share_their_cells_in_the_step() {
+        // The Δk systems read `yaw_error` and `yaw_error_rate` through one pair of scalings
+        // and one cell function: the step finds the cells once and passes them to all three.
+        let text = generate_lib_rs(&testing::paper_like(), "0123").expect("generates");
+        assert_eq!(text.matches("::cells(").count(), 2, "{text}");
+        assert!(
+            text.contains("let correction_cells = correction::cells("),
+            "{text}"
+        );
+        assert!(
+            text.contains("let dkp_cells = dkp::cells(yaw_error, yaw_error_rate);"),
+            "{text}"
+        );
+        for module in ["dkp", "dki", "dkd"] {
+            assert!(
+                text.contains(&format!("{module}::infer_cells(dkp_cells)")),
+                "{module}: {text}"
+            );
+        }
+        // A Δk system on other inputs gets cells of its own.
+        let mut strategy = testing::paper_like();
+        let dki = strategy
+            .fuzzy
+            .iter_mut()
+            .find(|s| s.name == "dki")
+            .expect("paper_like has dki");
+        dki.inputs.swap(0, 1);
+        let text = generate_lib_rs(&strategy, "0123").expect("generates");
+        assert_eq!(text.matches("::cells(").count(), 3, "{text}");
+        assert!(text.contains("dki::infer_cells(dki_cells)"), "{text}");
     }
 
     #[test]
@@ -283,7 +316,7 @@ mod tests {
         assert!(!text.contains("pub const MU: Scaling"), "{text}");
         assert!(!text.contains("pub fn mu_cell("), "{text}");
         assert!(
-            text.contains("= stability_cell(scale_input(mu, &STABILITY));"),
+            text.contains(" stability_cell(scale_input(mu, &STABILITY))"),
             "{text}"
         );
         assert!(

@@ -27,13 +27,22 @@ pub fn intermediate_locals() -> BTreeMap<Signal, Ident> {
         .collect()
 }
 
-/// A call of fuzzy system `index` on its input expressions.
+/// A call of fuzzy system `index` on its input expressions: the statement binding its input
+/// cells (empty when `bound` already holds the same cells, or for a general system), and the
+/// expression of its output.
+///
+/// A specialised system is called as `infer_cells` on the cells its `cells` function gives.
+/// A later call whose system has the same scalings and cell functions ([`crate::fuzzy::Cells`])
+/// on the same input expressions reuses them: the three Δk systems of Table 2 scale `e` and
+/// `ec` and find their cells once per step, not three times. The expressions are pure and the
+/// locals they read are bound once, so equal expressions give equal values.
 fn fuzzy_call(
     strategy: &Strategy,
     systems: &[Emitted],
     index: usize,
     env: &Env<'_>,
-) -> Result<TokenStream, Error> {
+    bound: &mut Vec<(String, Ident)>,
+) -> Result<(TokenStream, TokenStream), Error> {
     let (system, emitted) = match (strategy.fuzzy.get(index), systems.get(index)) {
         (Some(s), Some(e)) => (s, e),
         _ => {
@@ -44,8 +53,20 @@ fn fuzzy_call(
         }
     };
     let module = &emitted.module;
-    let args = system.inputs.iter().map(|i| expr(&i.expr, env));
-    Ok(quote!(#module::infer(#(#args),*)))
+    let args: Vec<TokenStream> = system.inputs.iter().map(|i| expr(&i.expr, env)).collect();
+    let Some(cells) = &emitted.cells else {
+        return Ok((TokenStream::new(), quote!(#module::infer(#(#args),*))));
+    };
+    let key = format!("{} of {}", cells.key, quote!(#(#args),*));
+    if let Some((_, local)) = bound.iter().find(|(k, _)| *k == key) {
+        return Ok((TokenStream::new(), quote!(#module::infer_cells(#local))));
+    }
+    let local = &cells.local;
+    bound.push((key, local.clone()));
+    Ok((
+        quote!(let #local = #module::cells(#(#args),*);),
+        quote!(#module::infer_cells(#local)),
+    ))
 }
 
 /// `fn sensors_finite`: every sensor finite (the first condition of a good step).
@@ -116,14 +137,20 @@ pub fn controller(
     }
     match &strategy.yaw_moment {
         Some(yaw) => {
-            let correction = match yaw.correction {
-                Some(index) => fuzzy_call(strategy, systems, index, &env)?,
-                None => quote!(1.0),
+            let mut bound = Vec::new();
+            let (correction_cells, correction) = match yaw.correction {
+                Some(index) => fuzzy_call(strategy, systems, index, &env, &mut bound)?,
+                None => (TokenStream::new(), quote!(1.0)),
             };
             let error = expr(&yaw.pid.error, &env);
-            let delta = |index: Option<usize>| -> Result<TokenStream, Error> {
+            let mut delta_cells = TokenStream::new();
+            let mut delta = |index: Option<usize>| -> Result<TokenStream, Error> {
                 match index {
-                    Some(i) => fuzzy_call(strategy, systems, i, &env),
+                    Some(i) => {
+                        let (cells, call) = fuzzy_call(strategy, systems, i, &env, &mut bound)?;
+                        delta_cells.extend(cells);
+                        Ok(call)
+                    }
                     None => Ok(quote!(0.0)),
                 }
             };
@@ -147,10 +174,12 @@ pub fn controller(
                 format_ident!("yaw_integrator"),
             ]);
             body.extend(quote! {
+                #correction_cells
                 let correction = #correction;
                 let yaw_rate_nominal = correction * sensors.yaw_rate;
                 let yaw_error = #error;
                 let yaw_error_rate = next_yaw_error_filter.update(yaw_error, dt, YAW_GAINS.derivative_filter);
+                #delta_cells
                 let delta_kp = #dkp;
                 let delta_ki = #dki;
                 let delta_kd = #dkd;
