@@ -117,12 +117,15 @@
 //!
 //! # Where the time goes
 //!
-//! A generated step of `adaptive` (about 0.4 µs) spends about half of its time in the four
-//! fuzzy systems (the bench's `adaptive_parts_x1000/fuzzy_systems`: 0.20 µs of 0.39 µs in one
-//! run), most of it in their 100-sample centroids; about an eighth in the active-set
-//! solve (the runtime's fixed-size kernel, one 2 × 2 system per iteration, shared with the
-//! interpreter, whose arithmetic the generated code may not reorder); about a ninth in the
-//! four friction bounds with their `atan`; the rest in the step itself. The centroid sums are
+//! A generated step of `adaptive` (about 0.4 µs on a fast host) spends about half of its time
+//! in the four fuzzy systems (the bench's `adaptive_parts_x1000/fuzzy_systems`), most of it in
+//! their 100-sample centroids; about a sixth in the active-set solve (the runtime's fixed-size
+//! kernel, one 2 × 2 system per iteration, shared with the interpreter, whose arithmetic the
+//! generated code may not reorder); the rest in the step itself (a perf profile on a 2.0 GHz
+//! host: the four systems 52 %, the solve with its checks and warm start 17 %, `atan`, `sin`
+//! and `cos` 5 %). The three Δk systems share one `cells` call, and the friction bounds'
+//! `atan` runs only on wheels where the motor limit is not provably tighter
+//! (`yawc_runtime::allocation::friction_tightened`). The centroid sums are
 //! taken in the kernel's fixed lane order (`CENTROID_LANES` partial sums, see
 //! `yawc_runtime::kernels::fuzzy`), so the loop works on blocks of four samples with no serial
 //! chain of additions; what is left is the shaping of the two terms of each block in the range
@@ -130,12 +133,13 @@
 //! two terms are constants the compiler folds into their formulas.
 //!
 //! Timed in rounds of back-to-back windows, which a drifting host cannot skew (the bench's
-//! `adaptive_step_paired_x1000` line; eleven runs over four days on a 2.0 GHz host), the step is
-//! 13.3–15.5× the interpreter's speed; in nine of them the fuzzy systems were 49–57 % of it and
-//! the interpreter over the rest of the step was 27.8–34×. A 20× step would need the fuzzy
-//! systems 1.8–2.6× faster; their
-//! centroids take about 13 cycles per block of four samples (6.5 ns at 2.0 GHz, the call's
-//! set-up included), on SSE2 and with the lane sums the interpreter's bits fix.
+//! `adaptive_step_paired_x1000` line, on a 2.0 GHz host), the step was 13.3–15.5× the
+//! interpreter's speed over eleven runs on four days, and 13.3–17.1× over four runs after the
+//! shared cells and the friction shortcut (which made the generated step 11–16 % faster against
+//! the previous one, alternating in one process); the fuzzy systems were 54–58 % of it and the
+//! interpreter over the rest of the step 28–43×. A 20× step needs the fuzzy systems about 1.8×
+//! faster; their centroids take about 13 cycles per block of four samples (6.5 ns at 2.0 GHz,
+//! the call's set-up included), on SSE2 and with the lane sums the interpreter's bits fix.
 //!
 //! Generation time is mostly syn parsing and prettyplease printing (and their allocations), in
 //! proportion to the tokens emitted (the bench's `adaptive_text_to_formatted_rust_parts`, one
