@@ -15,7 +15,8 @@ fn main() {
     compile_dir(&manifest_dir.join("ablation"), &out_dir.join("ablation"));
 
     // The code generator's own fixtures (shapes no shipped strategy uses: general fuzzy
-    // kernel, weighted average, one-input systems, every stage omitted) are compiled too, so
+    // kernel, weighted average, one-input systems, every stage omitted, input cells shared by
+    // some of the Δk systems but not all) are compiled too, so
     // the differential tests cover every form the generator emits.
     let fixtures_dir = manifest_dir.join("../codegen/tests/fixtures");
     println!("cargo:rerun-if-changed={}", fixtures_dir.display());
