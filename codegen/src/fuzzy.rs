@@ -818,8 +818,8 @@ fn specialised(
     let cells_doc = format!(
         " The cell of each input of `{}` and the memberships of its two terms, as `infer` \
          computes them; `None` if any input is NaN. Systems whose inputs have the same scalings \
-         and cell functions compute the same cells: the controller's step computes them once \
-         for all of them.",
+         and cell functions get the same cells from the same inputs: the controller's step \
+         computes them once for those it calls on the same expressions.",
         system.name
     );
     let cells_fn = quote! {
