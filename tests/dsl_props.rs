@@ -152,9 +152,22 @@ fn apply(text: &mut Vec<u8>, m: &Mutation) {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(std::env::var("YAWC_FUZZ_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(1024)))]
 
+    // Mostly invalid UTF-8: this covers the rejection of the bytes before parsing.
     #[test]
     fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..2048)) {
         exercise(&bytes);
+    }
+
+    // Valid UTF-8 of any characters (controls, combining marks, astral planes) alone and
+    // spliced into adaptive.yaw, so the parser and the diagnostics' spans see arbitrary text
+    // deep in a strategy rather than bytes rejected up front.
+    #[test]
+    fn random_text_never_panics(text in "(?s).{0,256}", at in any::<prop::sample::Index>()) {
+        exercise(text.as_bytes());
+        let mut spliced = adaptive();
+        let boundaries: Vec<usize> = spliced.char_indices().map(|(i, _)| i).collect();
+        spliced.insert_str(boundaries[at.index(boundaries.len())], &text);
+        exercise(spliced.as_bytes());
     }
 
     #[test]
