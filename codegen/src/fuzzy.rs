@@ -352,6 +352,7 @@ pub fn fuzzy_module(
         "infer",
         "cells",
         "infer_cells",
+        "input_cells",
         "SYSTEM",
         "AND",
         "IMPLICATION",
@@ -836,7 +837,7 @@ fn specialised(
         .collect();
     let patterns = cell_locals.iter().map(|(k, mu)| quote!((#k, #mu)));
     let mut body = quote! {
-        let Some([#(#patterns),*]) = cells else {
+        let Some([#(#patterns),*]) = input_cells else {
             return f64::NAN;
         };
     };
@@ -978,7 +979,7 @@ fn specialised(
         #items
         #cells_fn
         #[doc = #infer_cells_doc]
-        pub fn infer_cells(cells: #cells_type) -> f64 {
+        pub fn infer_cells(input_cells: #cells_type) -> f64 {
             #body
         }
         #[doc = #infer_doc]
