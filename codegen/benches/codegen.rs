@@ -235,10 +235,10 @@ fn generation(c: &mut Criterion) {
 }
 
 /// The stages of [`generation`] that can be timed from outside the crate: parse + check of the
-/// text, and syn's parse and prettyplease's printing of the generated file. The generator
-/// parses its own token stream rather than text, so `syn_parse` (lexing + parsing the printed
-/// file) is an upper bound on its share, and what the three leave of the whole is a lower bound
-/// on the emitter's `quote!` work.
+/// text, syn's parse of the generated file's token stream (what the generator parses: the
+/// tokens of the printed file, which carry the same items as the emitter's), syn's parse of the
+/// printed text (lexing as well, for comparison) and prettyplease's printing. What check, the
+/// token parse and printing leave of the whole is about the emitter's `quote!` work.
 fn generation_parts(c: &mut Criterion) {
     let source = adaptive_source();
     let (strategy, checked) = yawc_dsl::check(&source).expect("checks");
@@ -248,7 +248,15 @@ fn generation_parts(c: &mut Criterion) {
     group.bench_function("check", |b| {
         b.iter(|| black_box(yawc_dsl::check(black_box(&source)).expect("checks")))
     });
-    group.bench_function("syn_parse", |b| {
+    let tokens = quote::ToTokens::to_token_stream(&file);
+    group.bench_function("syn_parse_tokens", |b| {
+        b.iter_batched(
+            || tokens.clone(),
+            |tokens| black_box(syn::parse2::<syn::File>(tokens).expect("parses")),
+            BatchSize::SmallInput,
+        )
+    });
+    group.bench_function("syn_parse_text", |b| {
         b.iter(|| black_box(syn::parse_file(black_box(&text)).expect("parses")))
     });
     group.bench_function("prettyplease", |b| {
