@@ -137,15 +137,21 @@
 //! interpreter's speed over eleven runs on four days, and 13.3–17.1× over four runs after the
 //! shared cells and the friction shortcut (which made the generated step 11–16 % faster against
 //! the previous one, alternating in one process); the fuzzy systems were 54–58 % of it and the
-//! interpreter over the rest of the step 28–43×. A 20× step needs the fuzzy systems about 1.8×
-//! faster; their centroids take about 13 cycles per block of four samples (6.5 ns at 2.0 GHz,
-//! the call's set-up included), on SSE2 and with the lane sums the interpreter's bits fix.
+//! interpreter over the rest of the step 28–43×; three runs on a later day gave 14.8–15.7×. A
+//! 20× step needs the fuzzy systems about 1.8× faster; their centroids take about 13 cycles per
+//! block of four samples (6.5 ns at 2.0 GHz, the call's set-up included), on SSE2 and with the
+//! lane sums the interpreter's bits fix. A centroid unrolled block by block, with the table's
+//! memberships as constants and only the terms non-zero at each sample, was slower against
+//! this loop (0.95× with a range check per block, 0.60× summing every block): scalar code for
+//! every sample costs more than the vector loop's shaping of a zero slot.
 //!
 //! Generation time is mostly syn parsing and prettyplease printing (and their allocations), in
 //! proportion to the tokens emitted (the bench's `adaptive_text_to_formatted_rust_parts`, one
-//! run on a 2.0 GHz host: of 16.5 ms from text to formatted Rust, parse + check 1.6 ms, syn's
-//! parse of the printed file 12.3 ms, an upper bound on the generator's own parse of its
-//! tokens, and prettyplease 1.8 ms), which is why systems share centroid tables, input
+//! run on a 2.0 GHz host: of 14.8 ms from text to formatted Rust, parse + check 1.5 ms, syn's
+//! parse of the emitted token stream 7.5 ms (10.5 ms for the printed text, with lexing) and
+//! prettyplease 1.5 ms). Outside a proc macro proc-macro2's identifiers are heap strings, and
+//! syn clones the one it looks at for every keyword it peeks for: nearly half of a profile of
+//! the token parse is malloc, free and copying. That is why systems share centroid tables, input
 //! partitions and cell functions and the `chain_position` and `fire` helpers, and why the
 //! centroid tables are a `const fn` call on the output terms rather than hundreds of literals.
 //! One cell function serves every input with the same universe and terms whatever its range
