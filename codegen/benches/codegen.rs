@@ -14,7 +14,8 @@
 //! `adaptive_text_to_formatted_rust_parts` splits the generator's time the same way. After
 //! these groups the bench prints the ratio and the fuzzy systems' share measured in rounds of
 //! back-to-back windows as well (`adaptive_step_paired_x1000`), which a slow drift of the host's
-//! speed cannot move.
+//! speed cannot move; the rounds run whenever an `adaptive_step_x1000` benchmark does (a filter
+//! that leaves both out skips them too).
 
 use std::path::Path;
 
@@ -80,7 +81,11 @@ fn steps(c: &mut Criterion) {
     }
     let mut group = c.benchmark_group("adaptive_step_x1000");
     // Both are measured the same way: a fresh start per iteration, outside the measured time.
+    // Criterion calls a benchmark's closure only when its filter selects it: the paired rounds
+    // below run with the step benchmarks and are skipped with them.
+    let mut steps_selected = false;
     group.bench_function("generated", |b| {
+        steps_selected = true;
         b.iter_batched_ref(
             || generated_start,
             |controller| {
@@ -92,6 +97,7 @@ fn steps(c: &mut Criterion) {
         )
     });
     group.bench_function("interpreter", |b| {
+        steps_selected = true;
         // The interpreter holds its tables on the heap and is not `Copy`: its start is a fresh
         // run-up.
         b.iter_batched_ref(
@@ -107,7 +113,9 @@ fn steps(c: &mut Criterion) {
     group.finish();
     let inputs = fuzzy_inputs(&prefix, &trace);
     fuzzy_share(c, &inputs);
-    paired_ratio(&strategy, generated_start, &prefix, &trace, &inputs);
+    if steps_selected {
+        paired_ratio(&strategy, generated_start, &prefix, &trace, &inputs);
+    }
 }
 
 /// Rounds of [`paired_ratio`].
