@@ -167,6 +167,16 @@ fn errors_exit_1_with_a_message() {
         "{}",
         text(&reverse.stderr)
     );
+    // A missing value lets the next option through: the message says so.
+    let missing = yawc(&["--scenario", "dlc-dry", "--speed", "--json"], files);
+    assert_eq!(missing.status.code(), Some(1));
+    assert!(
+        text(&missing.stderr).contains(
+            "--speed needs a value, e.g. --speed 70km/h; it got the option `--json` instead"
+        ),
+        "{}",
+        text(&missing.stderr)
+    );
     let too_fast = yawc(&["--scenario", "dlc-dry", "--speed", "300km/h"], files);
     assert!(text(&too_fast.stderr).contains("`300km/h`"));
     for flag in ["--mu-low", "--mu-high"] {

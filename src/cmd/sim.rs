@@ -136,6 +136,13 @@ fn execute(args: &Args) -> Result<(), String> {
 /// Parses `70km/h`, `70 km/h` or `19.4m/s` into m/s.
 fn parse_speed(text: &str) -> Result<f64, String> {
     let text = text.trim();
+    // `--speed` takes hyphen values (for yawc's range message on `-5km/h`), so a forgotten
+    // value lets the next option through as the speed.
+    if text.starts_with("--") {
+        return Err(format!(
+            "--speed needs a value, e.g. --speed 70km/h; it got the option `{text}` instead"
+        ));
+    }
     let split = text
         .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == '+' || c == 'e'))
         .unwrap_or(text.len());
