@@ -397,50 +397,49 @@ impl Tyre {
     /// Combined-slip forces at a prepared operating point.
     #[inline]
     pub fn force_at(&self, point: &OperatingPoint, kappa: f64, tan_alpha: f64) -> TyreForce {
-        if point.dx <= 0.0 {
-            return TyreForce::default();
-        }
-        // Normalised slips: 1 at the pure-slip peak.
-        let sx = kappa * point.x_scale;
-        let sy = tan_alpha * point.y_scale;
-        let s = libm::sqrt(sx * sx + sy * sy);
-        if s < 1e-9 {
-            return TyreForce {
-                fx: point.kx * kappa,
-                fy: -point.ky * tan_alpha,
-            };
-        }
-        let inverse = 1.0 / s;
-        let (gx, gy) = self.shapes.values(s);
-        TyreForce {
-            fx: point.dx * gx * sx * inverse,
-            fy: -point.dy * gy * sy * inverse,
-        }
+        combined(point, kappa, tan_alpha, |s| self.shapes.values(s))
     }
 
     /// [`Tyre::force`] with the closed-form shape instead of the table: the reference the
     /// table is tested against.
     pub fn force_exact(&self, fz: f64, mu: f64, kappa: f64, tan_alpha: f64) -> TyreForce {
         let c = &self.coefficients;
-        let point = self.operating_point(fz, mu);
-        if point.dx <= 0.0 {
-            return TyreForce::default();
-        }
-        let sx = kappa * point.x_scale;
-        let sy = tan_alpha * point.y_scale;
-        let s = libm::sqrt(sx * sx + sy * sy);
-        if s < 1e-9 {
-            return TyreForce {
-                fx: point.kx * kappa,
-                fy: -point.ky * tan_alpha,
-            };
-        }
-        let gx = exact_shape(c.pcx1, c.pex1, self.peak_argument_x, s);
-        let gy = exact_shape(c.pcy1, c.pey1, self.peak_argument_y, s);
-        TyreForce {
-            fx: point.dx * gx * sx / s,
-            fy: -point.dy * gy * sy / s,
-        }
+        combined(&self.operating_point(fz, mu), kappa, tan_alpha, |s| {
+            (
+                exact_shape(c.pcx1, c.pex1, self.peak_argument_x, s),
+                exact_shape(c.pcy1, c.pey1, self.peak_argument_y, s),
+            )
+        })
+    }
+}
+
+/// Combined-slip forces at `point` with the pure-slip shapes `shapes(s)` = (G_x, G_y) at the
+/// normalised slip magnitude `s` (1 at the pure-slip peak): each force is its peak times its
+/// shape, in the direction of its normalised slip. Near zero slip, the linear forces.
+#[inline]
+fn combined(
+    point: &OperatingPoint,
+    kappa: f64,
+    tan_alpha: f64,
+    shapes: impl FnOnce(f64) -> (f64, f64),
+) -> TyreForce {
+    if point.dx <= 0.0 {
+        return TyreForce::default();
+    }
+    let sx = kappa * point.x_scale;
+    let sy = tan_alpha * point.y_scale;
+    let s = libm::sqrt(sx * sx + sy * sy);
+    if s < 1e-9 {
+        return TyreForce {
+            fx: point.kx * kappa,
+            fy: -point.ky * tan_alpha,
+        };
+    }
+    let inverse = 1.0 / s;
+    let (gx, gy) = shapes(s);
+    TyreForce {
+        fx: point.dx * gx * sx * inverse,
+        fy: -point.dy * gy * sy * inverse,
     }
 }
 
