@@ -245,8 +245,10 @@ fn generation(c: &mut Criterion) {
 /// The stages of [`generation`] that can be timed from outside the crate: parse + check of the
 /// text, syn's parse of the generated file's token stream (what the generator parses: the
 /// tokens of the printed file, which carry the same items as the emitter's), syn's parse of the
-/// printed text (lexing as well, for comparison) and prettyplease's printing. What check, the
-/// token parse and printing leave of the whole is about the emitter's `quote!` work.
+/// printed text (lexing as well, for comparison) and prettyplease's printing, each on one
+/// thread. The generator itself runs the emitter and the parse and printing on two threads
+/// (each emits, then they share the parts: see `yawc_codegen`'s "Where the time goes"), so the
+/// whole is less than the sum of these parts.
 fn generation_parts(c: &mut Criterion) {
     let source = adaptive_source();
     let (strategy, checked) = yawc_dsl::check(&source).expect("checks");

@@ -1,5 +1,6 @@
 //! The whole generated file: constants, schedules, fuzzy systems, gains, controller — in one
-//! fixed order, so the same strategy always gives the same tokens.
+//! fixed order, so the same strategy always gives the same tokens. It comes in parts, each a run
+//! of whole items, which `format` parses and prints on two threads.
 
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
@@ -59,14 +60,15 @@ const ROOT_RESERVED: &[&str] = &[
 ];
 
 /// The items of the generated controller (no crate-level attributes), usable both as a crate
-/// root and as the body of a `mod` that `include!`s it.
-pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Error> {
+/// root and as the body of a `mod` that `include!`s it, in parts of whole items: the preamble,
+/// then each constant group, schedule, fuzzy system, support item set, gains and the controller.
+pub fn items(strategy: &Strategy, source_hash: &str) -> Result<Vec<TokenStream>, Error> {
     let mut root = Namer::new();
     for name in ROOT_RESERVED {
         root.reserve(name);
     }
     let name = &strategy.name;
-    let mut out = quote! {
+    let mut parts = vec![quote! {
         #[allow(unused_imports)]
         use yawc_runtime::allocation::{
             cost_weights, demand_residual, equal_split, fallback_torques, friction_tightened, try_solve_active_set, workload_weights,
@@ -83,10 +85,10 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
         pub const STRATEGY_NAME: &str = #name;
         /// SHA-256 of the exact strategy text this file was generated from (hex).
         pub const SOURCE_SHA256: &str = #source_hash;
-    };
-    out.extend(vehicle_constants(&strategy.vehicle));
-    out.extend(crate::reference::bicycle_const());
-    out.extend(crate::allocator::allocation_consts(
+    }];
+    parts.push(vehicle_constants(&strategy.vehicle));
+    parts.push(crate::reference::bicycle_const());
+    parts.push(crate::allocator::allocation_consts(
         &strategy.allocation,
         &strategy.vehicle,
     ));
@@ -97,29 +99,29 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
         .map(|s| root.ident(&s.name, Case::Snake))
         .collect();
     for (schedule, ident) in strategy.schedules.iter().zip(&schedule_names) {
-        out.extend(schedule_fn(schedule, ident));
+        parts.push(schedule_fn(schedule, ident));
     }
 
     let mut needs = Needs::default();
     let mut systems = Vec::with_capacity(strategy.fuzzy.len());
     for system in &strategy.fuzzy {
         let emitted = fuzzy_module(system, &mut root, &mut needs)?;
-        out.extend(emitted.tokens.clone());
+        parts.push(emitted.tokens.clone());
         systems.push(emitted);
     }
     if needs.chain {
-        out.extend(chain_support());
+        parts.push(chain_support());
     }
     if needs.centroid {
-        out.extend(centroid_support());
+        parts.push(centroid_support());
     }
     for table in &needs.samples {
-        out.extend(table.tokens.clone());
+        parts.push(table.tokens.clone());
     }
 
     if let Some(speed) = &strategy.speed {
         let ident = quote::format_ident!("SPEED_GAINS");
-        out.extend(gains_const(
+        parts.push(gains_const(
             speed,
             &ident,
             " Speed PID gains and limits (stage 3).",
@@ -127,24 +129,24 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
     }
     if let Some(yaw) = &strategy.yaw_moment {
         let ident = quote::format_ident!("YAW_GAINS");
-        out.extend(gains_const(
+        parts.push(gains_const(
             &yaw.pid,
             &ident,
             " Base gains and limits of the yaw-moment fuzzy-PID (stage 4); the tuning systems add Δk.",
         ));
     }
-    out.extend(crate::step::controller(
+    parts.push(crate::step::controller(
         strategy,
         &systems,
         &schedule_names,
     )?);
-    Ok(out)
+    Ok(parts)
 }
 
 /// The crate root of a standalone controller crate: crate docs, `#![no_std]`,
-/// `#![forbid(unsafe_code)]`, then [`items`].
-pub fn crate_root(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Error> {
-    let items = items(strategy, source_hash)?;
+/// `#![forbid(unsafe_code)]` (at the head of the first part), then the parts of [`items`].
+pub fn crate_root(strategy: &Strategy, source_hash: &str) -> Result<Vec<TokenStream>, Error> {
+    let mut parts = items(strategy, source_hash)?;
     let title = format!(
         " Strategy `{}`, compiled by yawc into a `no_std` controller.",
         strategy.name
@@ -155,7 +157,7 @@ pub fn crate_root(strategy: &Strategy, source_hash: &str) -> Result<TokenStream,
         format!(" {}", strategy.description)
     };
     let usage = " Use [`Controller::new`] and call `yawc_runtime::Controller::step` once per control period.";
-    Ok(quote! {
+    let attributes = quote! {
         #![doc = #title]
         #![doc = ""]
         #![doc = #description]
@@ -163,6 +165,11 @@ pub fn crate_root(strategy: &Strategy, source_hash: &str) -> Result<TokenStream,
         #![doc = #usage]
         #![no_std]
         #![forbid(unsafe_code)]
-        #items
-    })
+    };
+    // The attributes go with the first part's items: printed alone, a part of attributes only
+    // would not end its last line when it is short.
+    if let Some(first) = parts.first_mut() {
+        *first = quote!(#attributes #first);
+    }
+    Ok(parts)
 }

@@ -158,8 +158,19 @@
 //! (all four inputs of `adaptive`): that took `adaptive`'s file from 35.8 to 31.4 KB and about
 //! 5,600 to 4,600 tokens, and syn's parse plus prettyplease's printing of it from 13.0 to
 //! 10.7 ms (medians of 60 alternating rounds in one process on the 2.0 GHz host).
-//! `benches/codegen.rs` measures the step next to the interpreter's on the same closed-loop
-//! sensor trace, and the text-to-Rust time.
+//!
+//! So the generator parses and prints on two threads when it can (`format.rs`): the emitter
+//! gives the file in parts of whole items (the preamble, each constant group, schedule and
+//! fuzzy system, the support items, the gains, the controller), each thread emits them itself
+//! (proc-macro2's tokens cannot cross threads), and the two take the parts from a shared
+//! counter, the controller first, each printing a part on its own; the texts joined in order
+//! are the bytes of the whole file printed at once, which a test checks for every strategy. On
+//! the 2.0 GHz two-core host this took `adaptive`'s generation (check excluded) from 13.2–14.1
+//! to 9.2–9.7 ms, 1.39–1.46× (medians of 400 alternating calls in one process, three runs);
+//! taking the parts first to last instead gave 1.27–1.39×, the controller, the largest part,
+//! being left for the end. Both threads emit the whole file (2.4–3.3 ms each), which bounds
+//! the gain. `benches/codegen.rs` measures the step next to the interpreter's on the same
+//! closed-loop sensor trace, and the text-to-Rust time.
 //!
 //! # What is not supported
 //!
@@ -207,13 +218,19 @@ pub fn generate_module(strategy: &Strategy, checked: &Checked) -> Result<String,
 
 /// [`generate`] for an already-proven strategy and its hash (the proof is the caller's).
 fn generate_lib_rs(strategy: &Strategy, source_hash: &str) -> Result<String, Error> {
-    let tokens = emit::crate_root(strategy, source_hash)?;
-    format::rust_file(tokens, &strategy.name, source_hash)
+    format::rust_file_in_parts(
+        || emit::crate_root(strategy, source_hash),
+        &strategy.name,
+        source_hash,
+    )
 }
 
 fn generate_module_rs(strategy: &Strategy, source_hash: &str) -> Result<String, Error> {
-    let tokens = emit::items(strategy, source_hash)?;
-    format::rust_file(tokens, &strategy.name, source_hash)
+    format::rust_file_in_parts(
+        || emit::items(strategy, source_hash),
+        &strategy.name,
+        source_hash,
+    )
 }
 
 #[cfg(test)]
