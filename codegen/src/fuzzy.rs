@@ -841,37 +841,42 @@ fn specialised(
             return f64::NAN;
         };
     };
-    // The fired rules, in rule order (row-major in the table), with their strengths.
-    let mut fired = Vec::new();
-    match layout {
-        Grid::Line => {
-            let (k0, m0) = &cell_locals[0];
-            for a in 0..2usize {
-                let a_lit = Literal::usize_unsuffixed(a);
-                let index = if a == 0 { quote!(#k0) } else { quote!(#k0 + 1) };
-                fired.push((quote!(#m0[#a_lit]), quote!(RULES.get(#index))));
+    // The fired rules, in rule order (row-major in the table), with their strengths: emitted
+    // one by one where the system has no `fire` helper (a one-input table, or weighted average).
+    let fired = || {
+        let mut fired = Vec::new();
+        match layout {
+            Grid::Line => {
+                let (k0, m0) = &cell_locals[0];
+                for a in 0..2usize {
+                    let a_lit = Literal::usize_unsuffixed(a);
+                    let index = if a == 0 { quote!(#k0) } else { quote!(#k0 + 1) };
+                    fired.push((quote!(#m0[#a_lit]), quote!(RULES.get(#index))));
+                }
             }
-        }
-        Grid::Table { rows } => {
-            let columns = 1 - rows;
-            let (kr, _) = &cell_locals[rows];
-            let (kc, _) = &cell_locals[columns];
-            let (m0, m1) = (&cell_locals[0].1, &cell_locals[1].1);
-            for r in 0..2usize {
-                for c in 0..2usize {
-                    let row = if r == 0 { quote!(#kr) } else { quote!(#kr + 1) };
-                    let column = if c == 0 { quote!(#kc) } else { quote!(#kc + 1) };
-                    // Strength folds the inputs in input order: AND(μ_input0, μ_input1).
-                    let (t0, t1) = if rows == 0 { (r, c) } else { (c, r) };
-                    let (t0, t1) = (Literal::usize_unsuffixed(t0), Literal::usize_unsuffixed(t1));
-                    fired.push((
-                        quote!(AND.apply(#m0[#t0], #m1[#t1])),
-                        quote!(RULES.get(#row).and_then(|row| row.get(#column))),
-                    ));
+            Grid::Table { rows } => {
+                let columns = 1 - rows;
+                let (kr, _) = &cell_locals[rows];
+                let (kc, _) = &cell_locals[columns];
+                let (m0, m1) = (&cell_locals[0].1, &cell_locals[1].1);
+                for r in 0..2usize {
+                    for c in 0..2usize {
+                        let row = if r == 0 { quote!(#kr) } else { quote!(#kr + 1) };
+                        let column = if c == 0 { quote!(#kc) } else { quote!(#kc + 1) };
+                        // Strength folds the inputs in input order: AND(μ_input0, μ_input1).
+                        let (t0, t1) = if rows == 0 { (r, c) } else { (c, r) };
+                        let (t0, t1) =
+                            (Literal::usize_unsuffixed(t0), Literal::usize_unsuffixed(t1));
+                        fired.push((
+                            quote!(AND.apply(#m0[#t0], #m1[#t1])),
+                            quote!(RULES.get(#row).and_then(|row| row.get(#column))),
+                        ));
+                    }
                 }
             }
         }
-    }
+        fired
+    };
     let universe_range = quote!(OUTPUT.universe, OUTPUT.range);
     match (centroid, layout) {
         (Some(_), Grid::Table { rows }) => {
@@ -893,7 +898,7 @@ fn specialised(
         (Some(_), Grid::Line) => {
             let n_terms = Literal::usize_unsuffixed(output.terms.len());
             let mut activations = TokenStream::new();
-            for (strength, lookup) in &fired {
+            for (strength, lookup) in &fired() {
                 activations.extend(quote! {
                     if let Some(&term) = #lookup {
                         super::activate(&mut activation, term, #strength);
@@ -909,7 +914,7 @@ fn specialised(
         }
         (None, _) => {
             let mut sums = TokenStream::new();
-            for (strength, lookup) in &fired {
+            for (strength, lookup) in &fired() {
                 sums.extend(quote! {
                     let strength = #strength;
                     if let Some(&centre) = #lookup {
