@@ -1,5 +1,5 @@
 //! Token stream → formatted source: `syn::parse2` + `prettyplease::unparse`, then the header;
-//! a controller's file on two threads, each parsing and printing half of its items.
+//! a controller's file part by part on two threads.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -42,9 +42,9 @@ pub fn rust_file_with_header(
 }
 
 /// A generated file: the parts `emit` gives (each a run of one or more whole items, the first
-/// perhaps after the crate's inner attributes) parsed as Rust,
-/// pretty-printed, after the header. A parse failure is a bug in the emitter (every construct
-/// comes from `quote!`), reported as [`Error::Emit`] with syn's message rather than a panic.
+/// perhaps after the crate's inner attributes) parsed as Rust and pretty-printed, after the
+/// header. A parse failure is a bug in the emitter (every construct comes from `quote!`),
+/// reported as [`Error::Emit`] with syn's message rather than a panic.
 ///
 /// syn's parse of the emitted tokens is most of the generator's time, so the parts are parsed
 /// and printed on two threads when the platform has them. proc-macro2's tokens cannot cross
