@@ -105,8 +105,9 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<Vec<TokenStream>,
     let mut needs = Needs::default();
     let mut systems = Vec::with_capacity(strategy.fuzzy.len());
     for system in &strategy.fuzzy {
-        let emitted = fuzzy_module(system, &mut root, &mut needs)?;
-        parts.push(emitted.tokens.clone());
+        let mut emitted = fuzzy_module(system, &mut root, &mut needs)?;
+        // The step needs the system's names, not its tokens: the part owns them.
+        parts.push(std::mem::take(&mut emitted.tokens));
         systems.push(emitted);
     }
     if needs.chain {
@@ -115,9 +116,7 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<Vec<TokenStream>,
     if needs.centroid {
         parts.push(centroid_support());
     }
-    for table in &needs.samples {
-        parts.push(table.tokens.clone());
-    }
+    parts.extend(needs.samples.into_iter().map(|table| table.tokens));
 
     if let Some(speed) = &strategy.speed {
         let ident = quote::format_ident!("SPEED_GAINS");

@@ -34,11 +34,7 @@ pub fn rust_file_with_header(
     context: &str,
     header: &str,
 ) -> Result<String, Error> {
-    let file: syn::File = syn::parse2(tokens).map_err(|e| Error::Emit {
-        strategy: context.to_owned(),
-        message: e.to_string(),
-    })?;
-    Ok(format!("{header}\n{}", prettyplease::unparse(&file)))
+    Ok(format!("{header}\n{}", printed([tokens], context)?))
 }
 
 /// A generated file: the parts `emit` gives (each a run of one or more whole items, the first
