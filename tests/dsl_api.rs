@@ -62,18 +62,9 @@ fn adaptive_has_the_names_later_tools_look_up() {
 #[test]
 fn adaptive_transcribes_table_3_and_eq_5() {
     let (_, s) = strategy("adaptive.yaw");
-    let v = &s.vehicle;
-    assert_eq!((v.mass, v.yaw_inertia, v.cg_height), (1411.0, 2031.4, 0.54));
-    assert_eq!(
-        (v.cg_to_front, v.cg_to_rear, v.track, v.wheel_radius),
-        (1.04, 1.56, 1.48, 0.3)
-    );
-    assert_eq!(
-        (v.cornering_stiffness_front, v.cornering_stiffness_rear),
-        (110e3, 95e3)
-    );
-    assert_eq!((v.motor.peak_torque, v.motor.peak_power), (340.0, 28e3));
-    assert!((v.motor.max_speed - 1200.0 * std::f64::consts::PI / 30.0).abs() < 1e-9);
+    // Every number of the vehicle block, bit for bit: `Vehicle::paper()` is the copy the
+    // hand-built test strategies and the plant's defaults take theirs from.
+    assert_eq!(s.vehicle, yawc_dsl::ir::Vehicle::paper());
     assert!(s.reference.yaw_rate_limit.is_some() && s.reference.sideslip_limit.is_some());
 }
 

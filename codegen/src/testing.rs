@@ -150,22 +150,7 @@ pub fn paper_like() -> Strategy {
     Strategy {
         name: "paper_like".into(),
         description: "hand-built test strategy".into(),
-        vehicle: Vehicle {
-            mass: 1411.0,
-            yaw_inertia: 2031.4,
-            cg_height: 0.54,
-            cg_to_front: 1.04,
-            cg_to_rear: 1.56,
-            track: 1.48,
-            wheel_radius: 0.3,
-            cornering_stiffness_front: 110_000.0,
-            cornering_stiffness_rear: 95_000.0,
-            motor: Motor {
-                peak_torque: 340.0,
-                peak_power: 28_000.0,
-                max_speed: 1200.0 * std::f64::consts::PI / 30.0,
-            },
-        },
+        vehicle: Vehicle::paper(),
         schedules: vec![
             Schedule {
                 name: "B1".into(),

@@ -105,6 +105,31 @@ pub struct Vehicle {
     pub motor: Motor,
 }
 
+impl Vehicle {
+    /// The paper's car, Table 3, as `strategies/*.yaw` transcribe it: 1411 kg, I_z 2031.4 kg·m²,
+    /// h_g 0.54 m, a 1.04 m, b 1.56 m, track 1.48 m, R 0.3 m, K_f 110 000 and K_r 95 000 N/rad,
+    /// motors of 340 N·m, 28 kW and 1200 rpm (the DSL's `rpm` conversion, 2π/60 rad/s each).
+    /// The one copy of these numbers for code that builds a strategy or a plant by hand.
+    pub fn paper() -> Vehicle {
+        Vehicle {
+            mass: 1411.0,
+            yaw_inertia: 2031.4,
+            cg_height: 0.54,
+            cg_to_front: 1.04,
+            cg_to_rear: 1.56,
+            track: 1.48,
+            wheel_radius: 0.3,
+            cornering_stiffness_front: 110_000.0,
+            cornering_stiffness_rear: 95_000.0,
+            motor: Motor {
+                peak_torque: 340.0,
+                peak_power: 28_000.0,
+                max_speed: 1200.0 * (2.0 * core::f64::consts::PI / 60.0),
+            },
+        }
+    }
+}
+
 /// In-wheel motor envelope: constant torque up to the power limit, then P/ω, none above max speed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Motor {

@@ -361,13 +361,7 @@ impl Interpreter {
             Allocation::Equal => (true, false),
         };
         let model = Model {
-            bicycle: BicycleParams {
-                mass: v.mass,
-                cg_to_front: v.cg_to_front,
-                cg_to_rear: v.cg_to_rear,
-                cornering_stiffness_front: v.cornering_stiffness_front,
-                cornering_stiffness_rear: v.cornering_stiffness_rear,
-            },
+            bicycle: BicycleParams::from(v),
             geometry: Geometry {
                 cg_to_front: v.cg_to_front,
                 half_track: v.track / 2.0,

@@ -3,7 +3,7 @@
 mod interp_support;
 
 use interp_support::*;
-use yawc_dsl::ir::{Defuzzifier, Solver};
+use yawc_dsl::ir::{Defuzzifier, Solver, Vehicle};
 use yawc_runtime::allocation::MotorEnvelope;
 use yawc_runtime::interp::Interpreter;
 use yawc_runtime::kernels::reference::{desired, BicycleParams};
@@ -12,7 +12,7 @@ use yawc_runtime::{Controller, Sensors};
 const DT: f64 = 0.001;
 
 fn motor() -> MotorEnvelope {
-    let m = paper_vehicle().motor;
+    let m = Vehicle::paper().motor;
     MotorEnvelope {
         peak_torque: m.peak_torque,
         peak_power: m.peak_power,
@@ -42,13 +42,7 @@ fn reference_stage_uses_the_mu_limits() {
     let mut sensors = cornering_sensors();
     sensors.mu = [0.2; 4];
     let command = controller.step(&sensors, DT);
-    let car = BicycleParams {
-        mass: 1411.0,
-        cg_to_front: 1.04,
-        cg_to_rear: 1.56,
-        cornering_stiffness_front: 110_000.0,
-        cornering_stiffness_rear: 95_000.0,
-    };
+    let car = BicycleParams::from(&Vehicle::paper());
     let yaw_limit = 0.85 * 9.81 * 0.2 / sensors.vx;
     let sideslip_limit = (0.02 * 9.81 * 0.2f64).atan();
     let (yaw, sideslip) = desired(&car, sensors.vx, sensors.delta_f, yaw_limit, sideslip_limit);

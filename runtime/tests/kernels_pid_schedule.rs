@@ -114,13 +114,7 @@ fn expression_functions_propagate_nan() {
 
 #[test]
 fn desired_values_follow_eq_6() {
-    let car = BicycleParams {
-        mass: 1411.0,
-        cg_to_front: 1.04,
-        cg_to_rear: 1.56,
-        cornering_stiffness_front: 110_000.0,
-        cornering_stiffness_rear: 95_000.0,
-    };
+    let car = BicycleParams::from(&yawc_dsl::ir::Vehicle::paper());
     let vx = 60.0 / 3.6;
     let (unlimited, _) = car.steady_state(vx, 0.05);
     let (yaw, sideslip) = desired(&car, vx, 0.05, 0.1, f64::INFINITY);

@@ -52,6 +52,20 @@ impl BicycleParams {
     }
 }
 
+/// The reference model of a strategy's vehicle block: the five numbers of it eq 4 uses.
+#[cfg(feature = "std")]
+impl From<&yawc_dsl::ir::Vehicle> for BicycleParams {
+    fn from(vehicle: &yawc_dsl::ir::Vehicle) -> Self {
+        BicycleParams {
+            mass: vehicle.mass,
+            cg_to_front: vehicle.cg_to_front,
+            cg_to_rear: vehicle.cg_to_rear,
+            cornering_stiffness_front: vehicle.cornering_stiffness_front,
+            cornering_stiffness_rear: vehicle.cornering_stiffness_rear,
+        }
+    }
+}
+
 /// `sgn` as eq 6 uses it: −1, 0 or 1 (0 at 0 and for NaN, unlike `f64::signum`).
 pub fn sgn(x: f64) -> f64 {
     if x > 0.0 {
@@ -116,13 +130,7 @@ mod tests {
     use super::*;
 
     fn paper_car() -> BicycleParams {
-        BicycleParams {
-            mass: 1411.0,
-            cg_to_front: 1.04,
-            cg_to_rear: 1.56,
-            cornering_stiffness_front: 110_000.0,
-            cornering_stiffness_rear: 95_000.0,
-        }
+        BicycleParams::from(&yawc_dsl::ir::Vehicle::paper())
     }
 
     #[test]

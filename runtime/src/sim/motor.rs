@@ -1,5 +1,7 @@
 //! The in-wheel motor: the Table 3 torque envelope (motoring and regenerating) and a first-order torque lag.
 
+use yawc_dsl::ir::Vehicle;
+
 /// One in-wheel motor (all four are alike).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MotorParams {
@@ -16,10 +18,11 @@ pub struct MotorParams {
 
 impl Default for MotorParams {
     fn default() -> Self {
+        let motor = Vehicle::paper().motor;
         MotorParams {
-            peak_torque: 340.0,
-            peak_power: 28_000.0,
-            max_speed: 1200.0 * core::f64::consts::TAU / 60.0,
+            peak_torque: motor.peak_torque,
+            peak_power: motor.peak_power,
+            max_speed: motor.max_speed,
             time_constant: 0.010,
         }
     }

@@ -42,6 +42,7 @@
 use super::motor::MotorParams;
 use super::tyre::{MagicFormula, OperatingPoint, Tyre, TyreForce};
 use crate::kernels::reference::BicycleParams;
+use yawc_dsl::ir::Vehicle;
 
 /// Standard gravity (m/s²).
 pub const GRAVITY: f64 = 9.81;
@@ -57,7 +58,8 @@ pub enum Integrator {
     Rk4,
 }
 
-/// The vehicle block of the plant. `Default` is the paper's car (Table 3) with the documented
+/// The vehicle block of the plant. `Default` is the paper's car (Table 3, from
+/// [`Vehicle::paper`], the numbers the strategy texts' vehicle blocks give) with the documented
 /// additions it does not give.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlantParams {
@@ -104,14 +106,15 @@ pub struct PlantParams {
 
 impl Default for PlantParams {
     fn default() -> Self {
+        let car = Vehicle::paper();
         PlantParams {
-            mass: 1411.0,
-            yaw_inertia: 2031.4,
-            cg_height: 0.54,
-            cg_to_front: 1.04,
-            cg_to_rear: 1.56,
-            track: 1.48,
-            wheel_radius: 0.3,
+            mass: car.mass,
+            yaw_inertia: car.yaw_inertia,
+            cg_height: car.cg_height,
+            cg_to_front: car.cg_to_front,
+            cg_to_rear: car.cg_to_rear,
+            track: car.track,
+            wheel_radius: car.wheel_radius,
             wheel_inertia: 1.7,
             body_width: 1.75,
             front_overhang: 0.85,
@@ -120,7 +123,7 @@ impl Default for PlantParams {
             drag_coefficient: 0.30,
             frontal_area: 2.2,
             rolling_resistance: 0.010,
-            front_roll_share: 1.56 / 2.6,
+            front_roll_share: car.cg_to_rear / (car.cg_to_front + car.cg_to_rear),
             low_speed: 4.0,
             tyre: MagicFormula::default(),
             motor: MotorParams::default(),

@@ -5,25 +5,6 @@
 
 use yawc_dsl::ir::*;
 
-pub fn paper_vehicle() -> Vehicle {
-    Vehicle {
-        mass: 1411.0,
-        yaw_inertia: 2031.4,
-        cg_height: 0.54,
-        cg_to_front: 1.04,
-        cg_to_rear: 1.56,
-        track: 1.48,
-        wheel_radius: 0.3,
-        cornering_stiffness_front: 110_000.0,
-        cornering_stiffness_rear: 95_000.0,
-        motor: Motor {
-            peak_torque: 340.0,
-            peak_power: 28_000.0,
-            max_speed: 1200.0 * std::f64::consts::PI / 30.0,
-        },
-    }
-}
-
 pub fn c(x: f64) -> Expr {
     Expr::Const(x)
 }
@@ -132,7 +113,7 @@ pub fn speed_only() -> Strategy {
     Strategy {
         name: "speed_only".into(),
         description: "speed control only".into(),
-        vehicle: paper_vehicle(),
+        vehicle: Vehicle::paper(),
         schedules: vec![],
         fuzzy: vec![],
         road_mu: mean_mu(),
@@ -188,7 +169,7 @@ pub fn ordinary(defuzzifier: Defuzzifier) -> Strategy {
     Strategy {
         name: "ordinary".into(),
         description: "DYC that ignores mu".into(),
-        vehicle: paper_vehicle(),
+        vehicle: Vehicle::paper(),
         schedules: vec![],
         fuzzy: tuning_systems(defuzzifier),
         road_mu: mean_mu(),
@@ -252,7 +233,7 @@ pub fn adaptive(solver: Solver) -> Strategy {
     Strategy {
         name: "adaptive".into(),
         description: "mu-aware DYC and weighted allocation".into(),
-        vehicle: paper_vehicle(),
+        vehicle: Vehicle::paper(),
         schedules: vec![
             Schedule {
                 name: "B1".into(),
