@@ -178,8 +178,8 @@ fn bad_input_gives_a_located_error_and_exit_1() {
 
 #[test]
 fn a_file_with_errors_renders_diagnostics() {
-    let dir = std::env::temp_dir().join(format!("yawc-cli-eval-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().expect("scratch dir");
+    let dir = scratch.path();
     let bad = dir.join("broken.yaw");
     std::fs::write(
         &bad,
@@ -190,5 +190,4 @@ fn a_file_with_errors_renders_diagnostics() {
     assert_eq!(output.status.code(), Some(1));
     let stderr = text(&output.stderr);
     assert!(stderr.contains("broken.yaw:"), "{stderr}");
-    std::fs::remove_dir_all(&dir).ok();
 }

@@ -1,6 +1,6 @@
 //! `yawc report` end to end: a small report on disk, and located errors on bad input.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn yawc(args: &[&str]) -> Output {
@@ -18,15 +18,15 @@ fn strategy(name: &str) -> String {
         .to_string()
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("yawc-cli-report-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+/// A scratch directory, removed when the test ends (pass or fail).
+fn scratch() -> tempfile::TempDir {
+    tempfile::tempdir().expect("scratch dir")
 }
 
 #[test]
 fn one_strategy_report_has_every_scenario_and_its_plots() {
-    let out = scratch("one");
+    let scratch = scratch();
+    let out = scratch.path().join("report");
     let run = yawc(&[
         "report",
         &strategy("speed-only.yaw"),
@@ -69,18 +69,18 @@ fn one_strategy_report_has_every_scenario_and_its_plots() {
         serde_json::from_slice(&std::fs::read(out.join("report.json")).expect("report.json"))
             .expect("valid JSON");
     assert_eq!(json["scenarios"].as_array().map(Vec::len), Some(4));
-    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]
 fn bad_strategy_gives_located_diagnostics_and_exit_1() {
     let fixture =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/err/allocation_settings.yaw");
+    let scratch = scratch();
     let run = yawc(&[
         "report",
         &fixture.display().to_string(),
         "--out",
-        &scratch("bad").display().to_string(),
+        &scratch.path().display().to_string(),
     ]);
     assert_eq!(run.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&run.stderr);
@@ -93,7 +93,8 @@ fn missing_file_and_unwritable_output_exit_1() {
     assert_eq!(run.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&run.stderr).contains("cannot read /nonexistent/strategy.yaw"));
 
-    let file = scratch("file");
+    let scratch = scratch();
+    let file = scratch.path().join("file");
     std::fs::write(&file, "not a directory").expect("scratch file");
     let out = file.join("sub");
     let run = yawc(&[
@@ -104,7 +105,6 @@ fn missing_file_and_unwritable_output_exit_1() {
     ]);
     assert_eq!(run.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&run.stderr).contains("cannot write"));
-    let _ = std::fs::remove_file(&file);
 }
 
 /// `report.md` without its header (which says which engine ran what) and `report.json` without
@@ -127,7 +127,8 @@ fn engine_free(dir: &Path) -> (String, String) {
 #[test]
 fn generated_and_interpreted_reports_are_identical() {
     let files = [strategy("ordinary.yaw"), strategy("adaptive.yaw")];
-    let (generated, interp) = (scratch("generated"), scratch("interp"));
+    let (generated, interp) = (scratch(), scratch());
+    let (generated, interp) = (generated.path(), interp.path());
     let run = |engine: &str, out: &Path| {
         let mut args = vec!["report", "--engine", engine, "--out"];
         let out = out.display().to_string();
@@ -141,7 +142,7 @@ fn generated_and_interpreted_reports_are_identical() {
         );
         String::from_utf8_lossy(&run.stdout).into_owned()
     };
-    let stdout = run("generated", &generated);
+    let stdout = run("generated", generated);
     // The strategies as written (8 main runs, adaptive in the ablation table, both in the speed
     // and μ rows, ordinary in every K-range row and adaptive in the one at its own range, both
     // at gain × 1, ordinary at its own design μ) have compiled controllers; the other variants
@@ -150,25 +151,26 @@ fn generated_and_interpreted_reports_are_identical() {
         stdout.contains("(81 runs, 47 through generated controllers;"),
         "{stdout}"
     );
-    assert!(run("interp", &interp).contains("(81 runs, 0 through generated controllers;"));
+    assert!(run("interp", interp).contains("(81 runs, 0 through generated controllers;"));
     let md = std::fs::read_to_string(generated.join("report.md")).expect("report.md written");
     assert!(
         md.contains("(`strategies/adaptive.yaw`, generated controller)"),
         "{md}"
     );
-    let (a, b) = (engine_free(&generated), engine_free(&interp));
+    let (a, b) = (engine_free(generated), engine_free(interp));
     assert!(a.0 == b.0, "report.md differs between the engines");
     assert!(a.1 == b.1, "report.json differs between the engines");
 }
 
 #[test]
 fn an_unknown_report_engine_is_refused() {
+    let scratch = scratch();
     let run = yawc(&[
         "report",
         "--engine",
         "jit",
         "--out",
-        &scratch("jit").display().to_string(),
+        &scratch.path().display().to_string(),
     ]);
     assert_eq!(run.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&run.stderr);

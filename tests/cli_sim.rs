@@ -82,8 +82,8 @@ fn json_follows_the_design_contract() {
 #[test]
 fn table_and_output_directory() {
     let files = strategies();
-    let out = std::env::temp_dir().join(format!("yawc-cli-sim-{}", std::process::id()));
-    std::fs::remove_dir_all(&out).ok();
+    let scratch = tempfile::tempdir().expect("scratch dir");
+    let out = scratch.path().join("out");
     let output = yawc(
         &["--scenario", "dlc-dry", "--out", out.to_str().unwrap()],
         &files,
@@ -111,7 +111,6 @@ fn table_and_output_directory() {
     let metrics: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
     assert_eq!(metrics["scenario"], "dlc-dry");
-    std::fs::remove_dir_all(&out).ok();
 }
 
 #[test]
@@ -193,8 +192,8 @@ fn errors_exit_1_with_a_message() {
     assert_eq!(engine.status.code(), Some(1));
     assert!(text(&engine.stderr).contains("interp, generated"));
 
-    let dir = std::env::temp_dir().join(format!("yawc-cli-sim-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().expect("scratch dir");
+    let dir = scratch.path();
     let bad = dir.join("bad.yaw");
     std::fs::write(&bad, "strategy bad \"oops\"\nvehicle { mass 12 parsecs }\n").unwrap();
     let mut with_bad = files.to_vec();
@@ -213,7 +212,6 @@ fn errors_exit_1_with_a_message() {
     let missing = yawc(&["--scenario", "dlc-dry"], &[dir.join("absent.yaw")]);
     assert_eq!(missing.status.code(), Some(1));
     assert!(text(&missing.stderr).contains("cannot read"));
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -236,8 +234,8 @@ fn generated_engine_matches_the_interpreter() {
     assert_eq!(text(&interp.stdout), text(&generated.stdout));
 
     // A file whose bytes differ from every compiled-in strategy has no generated controller.
-    let dir = std::env::temp_dir().join(format!("yawc-cli-sim-gen-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let scratch = tempfile::tempdir().expect("scratch dir");
+    let dir = scratch.path();
     let edited = dir.join("edited.yaw");
     let mut source = std::fs::read_to_string(&files[0]).unwrap();
     source.push_str("\n# an edit the compiled-in copy does not have\n");
@@ -248,5 +246,4 @@ fn generated_engine_matches_the_interpreter() {
     );
     assert_eq!(output.status.code(), Some(1));
     assert!(text(&output.stderr).contains("no compiled-in controller for"));
-    std::fs::remove_dir_all(&dir).ok();
 }

@@ -44,8 +44,8 @@ fn generated_and_interpreted_engines_give_the_same_metrics() {
 
 #[test]
 fn the_generated_engine_refuses_a_text_that_is_not_compiled_in() {
-    let dir = std::env::temp_dir().join(format!("yawc-codegen-engines-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let scratch = tempfile::tempdir().expect("scratch dir");
+    let dir = scratch.path();
     let edited = dir.join("adaptive-edited.yaw");
     let source = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("strategies/adaptive.yaw"),
@@ -65,5 +65,4 @@ fn the_generated_engine_refuses_a_text_that_is_not_compiled_in() {
         "--json",
     ]);
     assert_eq!(code, 0, "{stderr}");
-    std::fs::remove_dir_all(&dir).expect("cleaned up");
 }

@@ -2,7 +2,7 @@
 
 mod dsl_support;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn yawc(args: &[&str]) -> Output {
@@ -16,12 +16,10 @@ fn path(p: &str) -> String {
     dsl_support::root().join(p).to_string_lossy().into_owned()
 }
 
-/// A fresh scratch directory for files this test writes.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("yawc-dsl-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch dir");
-    dir
+/// A fresh scratch directory for files this test writes, removed when the test ends (pass or
+/// fail).
+fn scratch() -> tempfile::TempDir {
+    tempfile::tempdir().expect("scratch dir")
 }
 
 fn write(dir: &Path, name: &str, text: &[u8]) -> String {
@@ -98,12 +96,13 @@ fn check_ir_prints_the_checked_ir_as_json() {
 
 #[test]
 fn check_reports_invalid_utf8_and_empty_files() {
-    let dir = scratch("bytes");
-    let bin = write(&dir, "bin.yaw", b"strategy x \"\xff\xfe\"\n");
+    let scratch = scratch();
+    let dir = scratch.path();
+    let bin = write(dir, "bin.yaw", b"strategy x \"\xff\xfe\"\n");
     let out = yawc(&["check", &bin]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("not valid UTF-8"));
-    let empty = write(&dir, "empty.yaw", b"");
+    let empty = write(dir, "empty.yaw", b"");
     let out = yawc(&["check", &empty]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("empty.yaw:1:1"));
@@ -125,9 +124,10 @@ fn fmt_check_passes_on_the_strategies_and_names_files_that_differ() {
         String::from_utf8_lossy(&out.stderr)
     );
 
-    let dir = scratch("fmt");
+    let scratch = scratch();
+    let dir = scratch.path();
     let messy = "strategy m \"d\"\nvehicle { mass 1411 kg; track 1.48 m }\n";
-    let file = write(&dir, "messy.yaw", messy.as_bytes());
+    let file = write(dir, "messy.yaw", messy.as_bytes());
     let out = yawc(&["fmt", "--check", &file]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("messy.yaw"));
@@ -146,7 +146,7 @@ fn fmt_check_passes_on_the_strategies_and_names_files_that_differ() {
     );
     assert_eq!(yawc(&["fmt", "--check", &file]).status.code(), Some(0));
 
-    let broken = write(&dir, "broken.yaw", b"strategy b \"\"\nvehicle {\n");
+    let broken = write(dir, "broken.yaw", b"strategy b \"\"\nvehicle {\n");
     let out = yawc(&["fmt", &broken]);
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("broken.yaw:"));

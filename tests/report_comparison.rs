@@ -21,8 +21,8 @@ fn entry(file: &str) -> Entry {
 
 #[test]
 fn comparison_report_has_reductions_ablation_and_sensitivity() {
-    let out = std::env::temp_dir().join(format!("yawc-report-comparison-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
+    let scratch = tempfile::tempdir().expect("scratch dir");
+    let out = scratch.path().join("report");
     let input = ReportInput {
         strategies: vec![entry("ordinary.yaw"), entry("adaptive.yaw")],
         ablations: vec![entry("ablation/no-correction.yaw")],
@@ -127,5 +127,4 @@ fn comparison_report_has_reductions_ablation_and_sensitivity() {
             );
         }
     }
-    let _ = std::fs::remove_dir_all(&out);
 }

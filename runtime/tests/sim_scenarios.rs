@@ -201,7 +201,8 @@ fn metrics_json_carries_the_cli_contract_keys() {
 fn plots_are_written_as_svg() {
     let scenario = sim::scenario("dlc-mu-split", &Overrides::default()).unwrap();
     let run = sim::run(&scenario, &mut Baseline::new());
-    let dir = std::env::temp_dir().join(format!("yawc-sim-plots-{}", std::process::id()));
+    let scratch = tempfile::tempdir().unwrap();
+    let dir = scratch.path().join("plots");
     let files = sim::write_plots(&[("baseline", &run), ("again", &run)], &scenario, &dir).unwrap();
     assert_eq!(files.len(), 6);
     for file in &files {
