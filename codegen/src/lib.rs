@@ -150,8 +150,13 @@
 //! run on a 2.0 GHz host: of 14.8 ms from text to formatted Rust, parse + check 1.5 ms, syn's
 //! parse of the emitted token stream 7.5 ms (10.5 ms for the printed text, with lexing) and
 //! prettyplease 1.5 ms). Outside a proc macro proc-macro2's identifiers are heap strings, and
-//! syn clones the one it looks at for every keyword it peeks for: nearly half of a profile of
-//! the token parse is malloc, free and copying. That is why systems share centroid tables, input
+//! syn 2 cloned the one it looked at for every keyword it peeked for: nearly half of a profile
+//! of the token parse was malloc, free and copying. syn 3 compares in place; moving to it and
+//! prettyplease 0.3 made the parse and print of `adaptive`'s file 1.15–1.17× faster (4.8–4.9
+//! against 5.5–5.6 ms, the same tokens through both versions alternating 300 times in one
+//! process, three runs) with the same bytes out, and allocation is still a quarter of the
+//! profile (syn's buffer copies each group's tokens, doc strings are unescaped, every
+//! identifier parsed is cloned into the tree). That is why systems share centroid tables, input
 //! partitions and cell functions and the `chain_position` and `fire` helpers, and why the
 //! centroid tables are a `const fn` call on the output terms rather than hundreds of literals.
 //! One cell function serves every input with the same universe and terms whatever its range
