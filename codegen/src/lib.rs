@@ -154,7 +154,8 @@
 //! of the token parse was malloc, free and copying. syn 3 compares in place; moving to it and
 //! prettyplease 0.3 made the parse and print of `adaptive`'s file 1.15–1.17× faster (4.8–4.9
 //! against 5.5–5.6 ms, the same tokens through both versions alternating 300 times in one
-//! process, three runs) with the same bytes out, and allocation is still a quarter of the
+//! process, three runs) with the same bytes out (the whole text to Rust on two threads, the
+//! two generators alternating: 1.04–1.06×), and allocation is still a quarter of the
 //! profile (syn's buffer copies each group's tokens, doc strings are unescaped, every
 //! identifier parsed is cloned into the tree). That is why systems share centroid tables, input
 //! partitions and cell functions and the `chain_position` and `fire` helpers, and why the
