@@ -175,7 +175,11 @@
 //! to 9.2–9.7 ms, 1.39–1.46× (medians of 400 alternating calls in one process, three runs);
 //! taking the parts first to last instead gave 1.27–1.39×, the controller, the largest part,
 //! being left for the end. Both threads emit the whole file (2.4–3.3 ms each), which bounds
-//! the gain. `benches/codegen.rs` measures the step next to the interpreter's on the same
+//! the gain. A helper that emits only the parts it prints, taking them from the front as it
+//! emits them while the calling thread takes them from the back, was slower (0.82× in 400
+//! alternating calls): the two then meet among the large fuzzy-system parts, not at the small
+//! constants, and one waits for the other's last part. rayon's pool in place of the scoped
+//! thread gave 1.00×. `benches/codegen.rs` measures the step next to the interpreter's on the same
 //! closed-loop sensor trace, and the text-to-Rust time.
 //!
 //! # What is not supported
