@@ -52,7 +52,7 @@ impl BicycleParams {
     }
 }
 
-/// The reference model of a strategy's vehicle block: the five numbers of it eq 4 uses.
+/// The reference model of a strategy's vehicle block: the five of its numbers that eq 4 uses.
 #[cfg(feature = "std")]
 impl From<&yawc_dsl::ir::Vehicle> for BicycleParams {
     fn from(vehicle: &yawc_dsl::ir::Vehicle) -> Self {
