@@ -147,7 +147,7 @@ mod tests {
 
     #[test]
     fn broken_tokens_are_an_error_not_a_panic() {
-        // In either half of the parts, and when there is only one.
+        // In the first part or the last, and when it is the only one.
         for case in 0..3 {
             let parts = move || {
                 let (broken, fine) = (
