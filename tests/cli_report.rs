@@ -104,7 +104,15 @@ fn missing_file_and_unwritable_output_exit_1() {
         &out.display().to_string(),
     ]);
     assert_eq!(run.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&run.stderr).contains("cannot write"));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains(&format!("{} is a file, not a directory", file.display())),
+        "{stderr}"
+    );
+    assert!(
+        !stderr.contains("speed-only on"),
+        "refused before any run: {stderr}"
+    );
 }
 
 /// `report.md` without its header (which says which engine ran what) and `report.json` without

@@ -212,6 +212,23 @@ fn errors_exit_1_with_a_message() {
     let missing = yawc(&["--scenario", "dlc-dry"], &[dir.join("absent.yaw")]);
     assert_eq!(missing.status.code(), Some(1));
     assert!(text(&missing.stderr).contains("cannot read"));
+
+    // An --out that is a file is refused before anything runs, naming the path.
+    let out_file = dir.join("bad.yaw");
+    let output = yawc(
+        &["--scenario", "dlc-dry", "--out", out_file.to_str().unwrap()],
+        files,
+    );
+    assert_eq!(output.status.code(), Some(1));
+    assert!(
+        text(&output.stderr).contains(&format!(
+            "--out {} is a file, not a directory",
+            out_file.display()
+        )),
+        "{}",
+        text(&output.stderr)
+    );
+    assert!(output.stdout.is_empty(), "nothing runs");
 }
 
 #[test]

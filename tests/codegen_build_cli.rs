@@ -130,4 +130,13 @@ fn bad_input_gets_diagnostics_and_exit_code_one() {
     let (code, _, stderr) = yawc_build(&dir.join("missing.yaw"), &out, &[]);
     assert_eq!(code, 1);
     assert!(stderr.contains("missing.yaw"), "{stderr}");
+
+    // An --out under a file is refused with the path that is in the way.
+    let under_file = bad.join("crate");
+    let (code, stdout, stderr) = yawc_build(&adaptive(), &under_file, &[]);
+    assert_eq!(code, 1, "{stdout}");
+    assert!(
+        stderr.contains(&format!("{} is a file, not a directory", bad.display())),
+        "{stderr}"
+    );
 }

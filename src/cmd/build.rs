@@ -58,6 +58,10 @@ fn names_the_runtime(line: &str) -> bool {
 }
 
 pub fn run(args: Args) -> ExitCode {
+    if let Err(message) = super::check_out_dir(&args.out) {
+        eprintln!("error: {message}");
+        return ExitCode::from(1);
+    }
     match build(&args) {
         Ok((report, runtime_path)) => {
             if let Some(why) = not_a_runtime(&runtime_path) {

@@ -8,3 +8,28 @@ pub mod load;
 pub mod report;
 pub mod scenarios;
 pub mod sim;
+
+use std::path::Path;
+
+/// Refuses an output directory that is a file, or lies under one, before any work is done: the
+/// operating system's own words for it ("File exists", "Not a directory") would come only after
+/// the runs and would not say which path is wrong.
+pub fn check_out_dir(out: &Path) -> Result<(), String> {
+    let Some(file) = out.ancestors().find(|p| p.exists()) else {
+        return Ok(());
+    };
+    if file.is_dir() {
+        Ok(())
+    } else if file == out {
+        Err(format!(
+            "--out {} is a file, not a directory",
+            out.display()
+        ))
+    } else {
+        Err(format!(
+            "--out {}: {} is a file, not a directory",
+            out.display(),
+            file.display()
+        ))
+    }
+}

@@ -77,6 +77,10 @@ pub fn run(args: Args) -> ExitCode {
             return ExitCode::from(1);
         }
     };
+    if let Err(message) = super::check_out_dir(&args.out) {
+        eprintln!("error: {message}");
+        return ExitCode::from(1);
+    }
     let (files, ablation_files) = if args.files.is_empty() {
         let dir = strategies_dir();
         let main = ["speed-only", "ordinary", "adaptive"]

@@ -107,6 +107,9 @@ fn execute(args: &Args) -> Result<(), String> {
             }
             (e, _) => e.to_string(),
         })?;
+    if let Some(dir) = &args.out {
+        super::check_out_dir(dir)?;
+    }
     let entries = compile_all(&args.files)?;
 
     let mut runs: Vec<(String, Run)> = Vec::with_capacity(entries.len());
