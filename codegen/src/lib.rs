@@ -143,7 +143,14 @@
 //! lane sums the interpreter's bits fix. A centroid unrolled block by block, with the table's
 //! memberships as constants and only the terms non-zero at each sample, was slower against
 //! this loop (0.95× with a range check per block, 0.60× summing every block): scalar code for
-//! every sample costs more than the vector loop's shaping of a zero slot.
+//! every sample costs more than the vector loop's shaping of a zero slot. Three bit-identical
+//! reshapings of the same sums were slower too (the step timed against the committed one in
+//! 3000 alternating windows of one process): the three Δk systems' centroids in one pass over
+//! the union of their blocks, 0.87–0.91×; each fired term max-ed into a buffer of the blocks'
+//! memberships over its own support, then one summing pass, 0.78×; the blocks grouped into runs
+//! of the same terms with the strengths loaded once per run, 0.95× (a run between two peaks is
+//! only three or four blocks long). Nor did `-C target-cpu=native` (AVX-512 on that host) make
+//! the step faster: 1.09–1.10 against 0.87–1.00 µs, the two bench binaries alternating.
 //!
 //! Generation time is mostly syn parsing and prettyplease printing (and their allocations), in
 //! proportion to the tokens emitted (the bench's `adaptive_text_to_formatted_rust_parts`, one
