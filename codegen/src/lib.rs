@@ -150,7 +150,12 @@
 //! memberships over its own support, then one summing pass, 0.78×; the blocks grouped into runs
 //! of the same terms with the strengths loaded once per run, 0.95× (a run between two peaks is
 //! only three or four blocks long). Nor did `-C target-cpu=native` (AVX-512 on that host) make
-//! the step faster: 1.09–1.10 against 0.87–1.00 µs, the two bench binaries alternating.
+//! the step faster: 1.09–1.10 against 0.87–1.00 µs, the two bench binaries alternating. On an
+//! AMD EPYC host (AVX-512 as well) it made the generated step slower again (0.47 against
+//! 0.36–0.48 µs) and the interpreter faster: 10.7× paired, against 12.2–15.9× in five runs
+//! without it. Nor did reading each block's strengths from a copy of the activation with every
+//! strength repeated per lane (whole-row loads in place of a broadcast per slot): 15.4× paired
+//! against 15.9× the run before.
 //!
 //! Generation time is mostly syn parsing and prettyplease printing (and their allocations), in
 //! proportion to the tokens emitted (the bench's `adaptive_text_to_formatted_rust_parts`, one
