@@ -1,5 +1,6 @@
-//! `yawc build FILE --out DIR`: the files it writes, writing only what changed, refusing to
-//! overwrite hand-written files, and diagnostics with exit code 1 on bad input.
+//! `yawc build FILE --out DIR`: the files it writes, the crate they make building with cargo,
+//! writing only what changed, refusing to overwrite hand-written files, and diagnostics with
+//! exit code 1 on bad input.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -94,6 +95,40 @@ fn writes_a_standalone_no_std_crate_and_then_nothing() {
     assert!(
         manifest.contains("path = \"/opt/yawc/runtime\""),
         "{manifest}"
+    );
+}
+
+/// The README's `yawc build strategies/adaptive.yaw --out DIR && cargo build --manifest-path
+/// DIR/Cargo.toml`, as a user runs it. The workspace's `Cargo.lock` is copied in first, so the
+/// crate builds offline with the dependency versions this checkout was tested with (cargo
+/// keeps only the entries the crate needs).
+#[test]
+fn the_written_crate_builds_with_cargo() {
+    let scratch = scratch();
+    let out = scratch.path().join("adaptive");
+    let (code, _, stderr) = yawc_build(&adaptive(), &out, &[]);
+    assert_eq!(code, 0, "{stderr}");
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.lock"),
+        out.join("Cargo.lock"),
+    )
+    .expect("Cargo.lock copied");
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let output = Command::new(cargo)
+        .args(["build", "--offline", "--quiet", "--manifest-path"])
+        .arg(out.join("Cargo.toml"))
+        .env("CARGO_TARGET_DIR", scratch.path().join("target"))
+        .output()
+        .expect("cargo runs");
+    assert!(
+        output.status.success(),
+        "cargo build of the generated crate failed:\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let lock = std::fs::read_to_string(out.join("Cargo.lock")).expect("Cargo.lock");
+    assert!(
+        lock.contains("name = \"adaptive-controller\"") && lock.contains("name = \"yawc-runtime\""),
+        "the crate was resolved with its own lock file: {lock}"
     );
 }
 
