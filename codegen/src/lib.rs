@@ -152,7 +152,7 @@
 //! only three or four blocks long). Nor did `-C target-cpu=native` (AVX-512 on that host) make
 //! the step faster: 1.09–1.10 against 0.87–1.00 µs, the two bench binaries alternating. On an
 //! AMD EPYC host (AVX-512 as well) it made the generated step slower again (0.47 against
-//! 0.36–0.48 µs) and the interpreter faster: 10.7× paired, against 12.2–15.9× in five runs
+//! 0.36–0.48 µs) and the interpreter faster: 10.7× paired, against 12.2–15.9× in four runs
 //! without it. Nor did reading each block's strengths from a copy of the activation with every
 //! strength repeated per lane (whole-row loads in place of a broadcast per slot): 15.4× paired
 //! against 15.9× the run before.
