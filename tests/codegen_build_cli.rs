@@ -125,11 +125,16 @@ fn the_written_crate_builds_with_cargo() {
         "cargo build of the generated crate failed:\n{}",
         String::from_utf8_lossy(&output.stderr)
     );
+    // Cargo rewrote the lock for the crate's own graph: the runtime without `std`, so none of
+    // the crates only `std` pulls in (the clarabel solver, plotting, serde).
     let lock = std::fs::read_to_string(out.join("Cargo.lock")).expect("Cargo.lock");
-    assert!(
-        lock.contains("name = \"adaptive-controller\"") && lock.contains("name = \"yawc-runtime\""),
-        "the crate was resolved with its own lock file: {lock}"
-    );
+    assert!(lock.contains("name = \"adaptive-controller\""), "{lock}");
+    for std_only in ["clarabel", "plotters", "serde"] {
+        assert!(
+            !lock.contains(&format!("name = \"{std_only}\"")),
+            "the generated crate pulls in {std_only}: {lock}"
+        );
+    }
 }
 
 #[test]
