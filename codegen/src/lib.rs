@@ -194,8 +194,14 @@
 //! emits them while the calling thread takes them from the back, was slower (0.82× in 400
 //! alternating calls): the two then meet among the large fuzzy-system parts, not at the small
 //! constants, and one waits for the other's last part. rayon's pool in place of the scoped
-//! thread gave 1.00×. `benches/codegen.rs` measures the step next to the interpreter's on the same
-//! closed-loop sensor trace, and the text-to-Rust time.
+//! thread gave 1.00×. The gain needs a second processor that is free when the helper starts:
+//! on a later day on an AMD EPYC two-core VM whose second core ran in parallel only part of the
+//! time (a 5 ms CPU-bound loop split over two threads took 2.95–4.65 ms, medians of two runs of
+//! 200), the two threads made generation slower than one (check excluded: 7.25–7.70 against
+//! 5.30–5.89 ms, medians of 400 alternating calls in one process, two runs), since both threads
+//! then pay for emitting the whole file (1.2 ms there) on one processor; the one thread parsed
+//! and printed the whole file at once. `benches/codegen.rs` measures the step next to the
+//! interpreter's on the same closed-loop sensor trace, and the text-to-Rust time.
 //!
 //! # What is not supported
 //!
