@@ -156,9 +156,9 @@
 //! without it. Nor did reading each block's strengths from a copy of the activation with every
 //! strength repeated per lane (whole-row loads in place of a broadcast per slot): 15.4× paired
 //! against 15.9× the run before. Nor did eight lanes in place of four (blocks of eight samples,
-//! four accumulators per sum, a semantic change both engines would share): on a later day on
-//! that host the four fuzzy systems took 0.48 against 0.37 µs, the step 14.8× paired against
-//! 16.3× the run before.
+//! four accumulators per sum, a semantic change both engines would share): on a later day, on
+//! an AMD EPYC host of the same model, the four fuzzy systems took 0.48 against 0.37 µs and the
+//! step was 14.8× paired against 16.3× the run before.
 //!
 //! Generation time is mostly syn parsing and prettyplease printing (and their allocations), in
 //! proportion to the tokens emitted (the bench's `adaptive_text_to_formatted_rust_parts`, one
