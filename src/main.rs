@@ -9,6 +9,14 @@ use clap::{Parser, Subcommand};
 
 mod cmd;
 
+/// The command's allocator. Generating a controller is mostly syn's parse and prettyplease's
+/// printing, which allocate for nearly every token; mimalloc makes `yawc build`'s text → Rust
+/// about 1.6× faster than the system allocator (see `yawc_codegen`'s "Where the time goes").
+/// The controllers and the simulator allocate nothing per step, so their speed does not depend
+/// on it.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser)]
 #[command(
     name = "yawc",

@@ -16,6 +16,9 @@
 //! back-to-back windows as well (`adaptive_step_paired_x1000`), which a slow drift of the host's
 //! speed cannot move; the rounds run whenever an `adaptive_step_x1000` benchmark does (a filter
 //! that leaves both out skips them too).
+//!
+//! The bench runs on mimalloc, the allocator the `yawc` command ships with, so the generator's
+//! times are the ones `yawc build` gives; the steps allocate nothing and do not depend on it.
 
 use std::path::Path;
 
@@ -23,6 +26,10 @@ use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion
 use yawc_runtime::interp::Interpreter;
 use yawc_runtime::sim::{scenario, Overrides, Simulation};
 use yawc_runtime::{Controller, Sensors};
+
+/// The `yawc` command's allocator (its `main.rs`), so generation is timed as users get it.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 /// Steps of the run-up (the straight entry) before the measured window.
 const PREFIX_LEN: usize = 4000;
@@ -245,10 +252,9 @@ fn generation(c: &mut Criterion) {
 /// The stages of [`generation`] that can be timed from outside the crate: parse + check of the
 /// text, syn's parse of the generated file's token stream (what the generator parses: the
 /// tokens of the printed file, which carry the same items as the emitter's), syn's parse of the
-/// printed text (lexing as well, for comparison) and prettyplease's printing, each on one
-/// thread. The generator itself runs the emitter and the parse and printing on two threads
-/// (each emits, then they share the parts: see `yawc_codegen`'s "Where the time goes"), so the
-/// whole is less than the sum of these parts.
+/// printed text (lexing as well, for comparison) and prettyplease's printing. The generator
+/// runs them on one thread, so the whole is about check + emission + token parse + printing
+/// (see `yawc_codegen`'s "Where the time goes").
 fn generation_parts(c: &mut Criterion) {
     let source = adaptive_source();
     let (strategy, checked) = yawc_dsl::check(&source).expect("checks");

@@ -1,6 +1,6 @@
 //! The whole generated file: constants, schedules, fuzzy systems, gains, controller — in one
 //! fixed order, so the same strategy always gives the same tokens. It comes in parts, each a run
-//! of whole items, which `format` parses and prints on two threads.
+//! of whole items, which `format` parses and prints as one file.
 
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;

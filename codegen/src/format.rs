@@ -1,7 +1,4 @@
-//! Token stream → formatted source: `syn::parse2` + `prettyplease::unparse`, then the header;
-//! a controller's file part by part on two threads.
-
-use std::sync::atomic::{AtomicUsize, Ordering};
+//! Token stream → formatted source: `syn::parse2` + `prettyplease::unparse`, then the header.
 
 use proc_macro2::TokenStream;
 
@@ -37,68 +34,28 @@ pub fn rust_file_with_header(
     Ok(format!("{header}\n{}", printed([tokens], context)?))
 }
 
-/// A generated file: the parts `emit` gives (each a run of one or more whole items, the first
-/// perhaps after the crate's inner attributes) parsed as Rust and pretty-printed, after the
-/// header. A parse failure is a bug in the emitter (every construct comes from `quote!`),
-/// reported as [`Error::Emit`] with syn's message rather than a panic.
+/// A generated file: the parts the emitter gave (each a run of one or more whole items, the
+/// first perhaps after the crate's inner attributes) parsed as one Rust file and
+/// pretty-printed, after the header. A parse failure is a bug in the emitter (every construct
+/// comes from `quote!`), reported as [`Error::Emit`] with syn's message rather than a panic.
 ///
-/// syn's parse of the emitted tokens is most of the generator's time, so the parts are parsed
-/// and printed on two threads when the platform has them. proc-macro2's tokens cannot cross
-/// threads, so each thread runs `emit` itself (emitting costs a fraction of parsing), then both
-/// take parts from a shared counter, last part first (the controller, the largest, is last and
-/// should not be left for the end), and print each part on its own. prettyplease prints a
-/// file's items one after another on their own lines, so the part texts joined in order are the
-/// same bytes as the whole file printed at once (a test checks this for every strategy),
-/// whichever thread printed which part. Without a second thread, one prints them all.
-pub fn rust_file_in_parts<F>(
-    emit: F,
+/// One thread does it all. Parsing and printing the parts on two threads (each thread emitting
+/// the file itself, since proc-macro2's tokens cannot cross threads) was faster only when the
+/// second processor was free, and it spent the emission twice: on a two-core VM whose second
+/// core ran in parallel only part of the time it was 1.37–1.39× slower than one thread, and a
+/// build script (where most generation happens) shares the machine with cargo's other jobs.
+/// See the crate docs, "Where the time goes".
+pub fn rust_file(
+    parts: Vec<TokenStream>,
     strategy_name: &str,
     source_hash: &str,
-) -> Result<String, Error>
-where
-    F: Fn() -> Result<Vec<TokenStream>, Error> + Sync,
-{
-    let taken = AtomicUsize::new(0);
-    let work = || -> Result<PrintedParts, Error> {
-        let mut parts: Vec<Option<TokenStream>> = emit()?.into_iter().map(Some).collect();
-        let mut texts = Vec::new();
-        loop {
-            let Some(i) = parts
-                .len()
-                .checked_sub(1 + taken.fetch_add(1, Ordering::Relaxed))
-            else {
-                return Ok(texts);
-            };
-            if let Some(part) = parts.get_mut(i).and_then(Option::take) {
-                texts.push((i, printed([part], strategy_name)));
-            }
-        }
-    };
-    let mut texts = std::thread::scope(|scope| {
-        let helper = std::thread::Builder::new()
-            .name("yawc-codegen-print".to_owned())
-            .spawn_scoped(scope, work);
-        let mut texts = work()?;
-        if let Ok(helper) = helper {
-            let helped = helper
-                .join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-            texts.extend(helped?);
-        }
-        Ok::<_, Error>(texts)
-    })?;
-    // In part order, so that the first part that fails to parse is the one reported.
-    texts.sort_unstable_by_key(|(i, _)| *i);
-    let mut file = header(strategy_name, source_hash);
-    file.push('\n');
-    for (_, text) in texts {
-        file.push_str(&text?);
-    }
-    Ok(file)
+) -> Result<String, Error> {
+    rust_file_with_header(
+        parts.into_iter().collect(),
+        strategy_name,
+        &header(strategy_name, source_hash),
+    )
 }
-
-/// What one thread of [`rust_file_in_parts`] printed: per part it took, its index and its text.
-type PrintedParts = Vec<(usize, Result<String, Error>)>;
 
 /// The parts parsed as one file and pretty-printed (no header).
 fn printed(parts: impl IntoIterator<Item = TokenStream>, context: &str) -> Result<String, Error> {
@@ -125,18 +82,16 @@ mod tests {
 
     #[test]
     fn formats_and_marks() {
-        let parts = || {
-            Ok(vec![
-                quote!(
-                    #![no_std]
-                    pub const X: f64 = 1.0;
-                ),
-                quote!(
-                    pub const Y: f64 = 2.0;
-                ),
-            ])
-        };
-        let text = rust_file_in_parts(parts, "demo", "abc").expect("valid tokens");
+        let parts = vec![
+            quote!(
+                #![no_std]
+                pub const X: f64 = 1.0;
+            ),
+            quote!(
+                pub const Y: f64 = 2.0;
+            ),
+        ];
+        let text = rust_file(parts, "demo", "abc").expect("valid tokens");
         assert!(is_generated(&text));
         assert!(text.contains("sha256 abc"));
         assert!(
@@ -149,85 +104,19 @@ mod tests {
     fn broken_tokens_are_an_error_not_a_panic() {
         // In the first part or the last, and when it is the only one.
         for case in 0..3 {
-            let parts = move || {
-                let (broken, fine) = (
-                    quote!(fn),
-                    quote!(
-                        const X: u8 = 1;
-                    ),
-                );
-                Ok(match case {
-                    0 => vec![broken],
-                    1 => vec![broken, fine],
-                    _ => vec![fine, broken],
-                })
+            let (broken, fine) = (
+                quote!(fn),
+                quote!(
+                    const X: u8 = 1;
+                ),
+            );
+            let parts = match case {
+                0 => vec![broken],
+                1 => vec![broken, fine],
+                _ => vec![fine, broken],
             };
-            let err = rust_file_in_parts(parts, "demo", "abc").expect_err("not a file");
+            let err = rust_file(parts, "demo", "abc").expect_err("not a file");
             assert!(matches!(err, Error::Emit { .. }), "{err}");
-        }
-    }
-
-    #[test]
-    fn an_emitter_error_is_returned() {
-        let err = rust_file_in_parts(
-            || {
-                Err(Error::Unsupported {
-                    strategy: "demo".into(),
-                    what: "nothing".into(),
-                })
-            },
-            "demo",
-            "abc",
-        )
-        .expect_err("emitter failed");
-        assert!(matches!(err, Error::Unsupported { .. }), "{err}");
-    }
-
-    /// Every strategy text the repository ships or tests the generator with.
-    fn strategy_texts() -> Vec<(std::path::PathBuf, String)> {
-        let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."));
-        let mut texts = Vec::new();
-        for dir in [
-            "strategies",
-            "strategies/ablation",
-            "codegen/tests/fixtures",
-        ] {
-            let entries = std::fs::read_dir(root.join(dir)).expect("directory readable");
-            for path in entries.map(|e| e.expect("entry readable").path()) {
-                if path.extension().is_some_and(|e| e == "yaw") {
-                    let text = std::fs::read_to_string(&path).expect("strategy readable");
-                    texts.push((path, text));
-                }
-            }
-        }
-        texts.sort();
-        assert!(texts.len() >= 10, "found only {} strategies", texts.len());
-        texts
-    }
-
-    #[test]
-    fn printing_in_parts_is_printing_the_whole() {
-        for (path, text) in strategy_texts() {
-            let (strategy, checked) = yawc_dsl::check(&text).expect("strategy checks");
-            let hash = checked.source_hash();
-            for emit in [crate::emit::crate_root, crate::emit::items] {
-                let parts = emit(&strategy, hash).expect("emits");
-                assert!(parts.len() > 4, "{}: {} parts", path.display(), parts.len());
-                let whole = printed(parts.clone(), "whole").expect("parses");
-                let each: String = parts
-                    .into_iter()
-                    .map(|part| printed([part], "part").expect("parses"))
-                    .collect();
-                assert!(each == whole, "{}: the parts differ", path.display());
-                let file = rust_file_in_parts(|| emit(&strategy, hash), &strategy.name, hash)
-                    .expect("parses");
-                let expected = format!("{}\n{whole}", header(&strategy.name, hash));
-                assert!(
-                    file == expected,
-                    "{}: the threads' file differs",
-                    path.display()
-                );
-            }
         }
     }
 

@@ -180,28 +180,34 @@
 //! 5,600 to 4,600 tokens, and syn's parse plus prettyplease's printing of it from 13.0 to
 //! 10.7 ms (medians of 60 alternating rounds in one process on the 2.0 GHz host).
 //!
-//! So the generator parses and prints on two threads when it can (`format.rs`): the emitter
-//! gives the file in parts of whole items (the preamble, each constant group, schedule and
-//! fuzzy system, the support items, the gains, the controller), each thread emits them itself
-//! (proc-macro2's tokens cannot cross threads), and the two take the parts from a shared
-//! counter, the controller first, each printing a part on its own; the texts joined in order
-//! are the bytes of the whole file printed at once, which a test checks for every strategy. On
-//! the 2.0 GHz two-core host this took `adaptive`'s generation (check excluded) from 13.2–14.1
-//! to 9.2–9.7 ms, 1.39–1.46× (medians of 400 alternating calls in one process, three runs);
-//! taking the parts first to last instead gave 1.27–1.39×, the controller, the largest part,
-//! being left for the end. Both threads emit the whole file (2.4–3.3 ms each), which bounds
-//! the gain. A helper that emits only the parts it prints, taking them from the front as it
-//! emits them while the calling thread takes them from the back, was slower (0.82× in 400
-//! alternating calls): the two then meet among the large fuzzy-system parts, not at the small
-//! constants, and one waits for the other's last part. rayon's pool in place of the scoped
-//! thread gave 1.00×. The gain needs a second processor that is free when the helper starts:
-//! on a later day on an AMD EPYC two-core VM whose second core ran in parallel only part of the
-//! time (a 5 ms CPU-bound loop split over two threads took 2.95–4.65 ms, medians of two runs of
-//! 200), the two threads made generation slower than one (check excluded: 7.25–7.70 against
-//! 5.30–5.89 ms, medians of 400 alternating calls in one process, two runs), since both threads
-//! then pay for emitting the whole file (1.2 ms there) on one processor; the one thread parsed
-//! and printed the whole file at once. `benches/codegen.rs` measures the step next to the
-//! interpreter's on the same closed-loop sensor trace, and the text-to-Rust time.
+//! The generator emits, parses and prints on one thread (`format.rs`). It used to parse and
+//! print the file's parts on two threads, each thread emitting the whole file itself
+//! (proc-macro2's tokens cannot cross threads) and the two sharing the parts: on the 2.0 GHz
+//! two-core Xeon host that made `adaptive`'s generation 1.39–1.46× faster (medians of 400
+//! alternating calls in one process, three runs), while a helper that emitted only the parts it
+//! printed was slower (0.82×) and rayon's pool gave 1.00×. But the gain needs a second processor
+//! that is free, and the emission is paid twice. On two-core AMD EPYC VMs whose second core ran
+//! in parallel only part of the time (a 5 ms CPU-bound loop split over two threads took
+//! 2.95–4.65 ms) the two threads were slower than one: 7.25–7.70 against 5.30–5.89 ms on the
+//! system allocator (check excluded, medians of 400 alternating calls, two runs), and on a later
+//! day on mimalloc one thread was 1.37–1.39× faster (3.5–4.1 against 4.9–5.6 ms, five runs).
+//! Most generation happens in build scripts, where cargo's other jobs hold the other cores
+//! anyway; one thread does the least work, and its time does not depend on a neighbour's.
+//!
+//! Allocation is a quarter to a third of the generator's profile, so the `yawc` command runs on
+//! mimalloc (its `main.rs`; the bench does too): text to Rust on one thread was 1.23–1.26×
+//! faster than on the system allocator (4.95–5.22 against 6.24–6.41 ms, check included, the two
+//! allocators alternating over 400 calls in one process, two runs, on the EPYC host while it
+//! was slow). A build script calling [`compile_strategies`] gets the same by declaring it its
+//! allocator:
+//!
+//! ```text
+//! #[global_allocator]
+//! static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+//! ```
+//!
+//! `benches/codegen.rs` measures the step next to the interpreter's on the same closed-loop
+//! sensor trace, and the text-to-Rust time.
 //!
 //! # What is not supported
 //!
@@ -249,16 +255,16 @@ pub fn generate_module(strategy: &Strategy, checked: &Checked) -> Result<String,
 
 /// [`generate`] for an already-proven strategy and its hash (the proof is the caller's).
 fn generate_lib_rs(strategy: &Strategy, source_hash: &str) -> Result<String, Error> {
-    format::rust_file_in_parts(
-        || emit::crate_root(strategy, source_hash),
+    format::rust_file(
+        emit::crate_root(strategy, source_hash)?,
         &strategy.name,
         source_hash,
     )
 }
 
 fn generate_module_rs(strategy: &Strategy, source_hash: &str) -> Result<String, Error> {
-    format::rust_file_in_parts(
-        || emit::items(strategy, source_hash),
+    format::rust_file(
+        emit::items(strategy, source_hash)?,
         &strategy.name,
         source_hash,
     )
