@@ -1,6 +1,6 @@
 //! The whole generated file: constants, schedules, fuzzy systems, gains, controller — in one
-//! fixed order, so the same strategy always gives the same tokens. It comes in parts, each a run
-//! of whole items, which `format` parses and prints as one file.
+//! fixed order, so the same strategy always gives the same tokens, which `format` parses and
+//! prints as one file.
 
 use proc_macro2::{Ident, TokenStream};
 use quote::quote;
@@ -60,9 +60,9 @@ const ROOT_RESERVED: &[&str] = &[
 ];
 
 /// The items of the generated controller (no crate-level attributes), usable both as a crate
-/// root and as the body of a `mod` that `include!`s it, in parts of whole items: the preamble,
-/// then each constant group, schedule, fuzzy system, support item set, gains and the controller.
-pub fn items(strategy: &Strategy, source_hash: &str) -> Result<Vec<TokenStream>, Error> {
+/// root and as the body of a `mod` that `include!`s it: the preamble, then each constant group,
+/// schedule, fuzzy system, support item set, gains and the controller.
+pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Error> {
     let mut root = Namer::new();
     for name in ROOT_RESERVED {
         root.reserve(name);
@@ -139,13 +139,13 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<Vec<TokenStream>,
         &systems,
         &schedule_names,
     )?);
-    Ok(parts)
+    Ok(parts.into_iter().collect())
 }
 
 /// The crate root of a standalone controller crate: crate docs, `#![no_std]`,
-/// `#![forbid(unsafe_code)]` (at the head of the first part), then the parts of [`items`].
-pub fn crate_root(strategy: &Strategy, source_hash: &str) -> Result<Vec<TokenStream>, Error> {
-    let mut parts = items(strategy, source_hash)?;
+/// `#![forbid(unsafe_code)]`, then the [`items`].
+pub fn crate_root(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Error> {
+    let items = items(strategy, source_hash)?;
     let title = format!(
         " Strategy `{}`, compiled by yawc into a `no_std` controller.",
         strategy.name
@@ -165,10 +165,5 @@ pub fn crate_root(strategy: &Strategy, source_hash: &str) -> Result<Vec<TokenStr
         #![no_std]
         #![forbid(unsafe_code)]
     };
-    // The attributes go with the first part's items: printed alone, a part of attributes only
-    // would not end its last line when it is short.
-    if let Some(first) = parts.first_mut() {
-        *first = quote!(#attributes #first);
-    }
-    Ok(parts)
+    Ok(quote!(#attributes #items))
 }

@@ -25,45 +25,20 @@ pub fn index_header(summary: &str) -> String {
     )
 }
 
-/// Parses `tokens` as a whole Rust file, pretty-prints it and prepends `header`.
+/// Parses `tokens` as a whole Rust file, pretty-prints it and prepends `header`. A parse
+/// failure is a bug in the emitter (every construct comes from `quote!`), reported as
+/// [`Error::Emit`] with syn's message rather than a panic. One thread does it all (the crate
+/// docs' "Where the time goes" says why not two).
 pub fn rust_file_with_header(
     tokens: TokenStream,
     context: &str,
     header: &str,
 ) -> Result<String, Error> {
-    Ok(format!("{header}\n{}", printed([tokens], context)?))
-}
-
-/// A generated file: the parts the emitter gave (each a run of one or more whole items, the
-/// first perhaps after the crate's inner attributes) parsed as one Rust file and
-/// pretty-printed, after the header. A parse failure is a bug in the emitter (every construct
-/// comes from `quote!`), reported as [`Error::Emit`] with syn's message rather than a panic.
-///
-/// One thread does it all. Parsing and printing the parts on two threads (each thread emitting
-/// the file itself, since proc-macro2's tokens cannot cross threads) was faster only when the
-/// second processor was free, and it spent the emission twice: on a two-core VM whose second
-/// core ran in parallel only part of the time it was 1.37–1.39× slower than one thread, and a
-/// build script (where most generation happens) shares the machine with cargo's other jobs.
-/// See the crate docs, "Where the time goes".
-pub fn rust_file(
-    parts: Vec<TokenStream>,
-    strategy_name: &str,
-    source_hash: &str,
-) -> Result<String, Error> {
-    rust_file_with_header(
-        parts.into_iter().collect(),
-        strategy_name,
-        &header(strategy_name, source_hash),
-    )
-}
-
-/// The parts parsed as one file and pretty-printed (no header).
-fn printed(parts: impl IntoIterator<Item = TokenStream>, context: &str) -> Result<String, Error> {
-    let file: syn::File = syn::parse2(parts.into_iter().collect()).map_err(|e| Error::Emit {
+    let file: syn::File = syn::parse2(tokens).map_err(|e| Error::Emit {
         strategy: context.to_owned(),
         message: e.to_string(),
     })?;
-    Ok(prettyplease::unparse(&file))
+    Ok(format!("{header}\n{}", prettyplease::unparse(&file)))
 }
 
 /// Whether `contents` starts with a yawc header (only the first line counts, so a file that
@@ -82,16 +57,13 @@ mod tests {
 
     #[test]
     fn formats_and_marks() {
-        let parts = vec![
-            quote!(
-                #![no_std]
-                pub const X: f64 = 1.0;
-            ),
-            quote!(
-                pub const Y: f64 = 2.0;
-            ),
-        ];
-        let text = rust_file(parts, "demo", "abc").expect("valid tokens");
+        let tokens = quote!(
+            #![no_std]
+            pub const X: f64 = 1.0;
+            pub const Y: f64 = 2.0;
+        );
+        let text =
+            rust_file_with_header(tokens, "demo", &header("demo", "abc")).expect("valid tokens");
         assert!(is_generated(&text));
         assert!(text.contains("sha256 abc"));
         assert!(
@@ -102,20 +74,12 @@ mod tests {
 
     #[test]
     fn broken_tokens_are_an_error_not_a_panic() {
-        // In the first part or the last, and when it is the only one.
-        for case in 0..3 {
-            let (broken, fine) = (
-                quote!(fn),
-                quote!(
-                    const X: u8 = 1;
-                ),
-            );
-            let parts = match case {
-                0 => vec![broken],
-                1 => vec![broken, fine],
-                _ => vec![fine, broken],
-            };
-            let err = rust_file(parts, "demo", "abc").expect_err("not a file");
+        // Alone, before valid items and after them.
+        let fine = quote!(
+            const X: u8 = 1;
+        );
+        for tokens in [quote!(fn), quote!(fn #fine), quote!(#fine fn)] {
+            let err = rust_file_with_header(tokens, "demo", "// header").expect_err("not a file");
             assert!(matches!(err, Error::Emit { .. }), "{err}");
         }
     }

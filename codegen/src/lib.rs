@@ -190,7 +190,7 @@
 //! in parallel only part of the time (a 5 ms CPU-bound loop split over two threads took
 //! 2.95–4.65 ms) the two threads were slower than one: 7.25–7.70 against 5.30–5.89 ms on the
 //! system allocator (check excluded, medians of 400 alternating calls, two runs), and on a later
-//! day on mimalloc one thread was 1.37–1.39× faster (3.5–4.1 against 4.9–5.6 ms, five runs).
+//! day on mimalloc one thread was 1.36–1.39× faster (3.5–4.1 against 4.9–5.6 ms, five runs).
 //! Most generation happens in build scripts, where cargo's other jobs hold the other cores
 //! anyway; one thread does the least work, and its time does not depend on a neighbour's.
 //!
@@ -255,18 +255,18 @@ pub fn generate_module(strategy: &Strategy, checked: &Checked) -> Result<String,
 
 /// [`generate`] for an already-proven strategy and its hash (the proof is the caller's).
 fn generate_lib_rs(strategy: &Strategy, source_hash: &str) -> Result<String, Error> {
-    format::rust_file(
+    format::rust_file_with_header(
         emit::crate_root(strategy, source_hash)?,
         &strategy.name,
-        source_hash,
+        &format::header(&strategy.name, source_hash),
     )
 }
 
 fn generate_module_rs(strategy: &Strategy, source_hash: &str) -> Result<String, Error> {
-    format::rust_file(
+    format::rust_file_with_header(
         emit::items(strategy, source_hash)?,
         &strategy.name,
-        source_hash,
+        &format::header(&strategy.name, source_hash),
     )
 }
 
