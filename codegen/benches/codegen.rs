@@ -8,7 +8,10 @@
 //! samples) and steps through the next 1000, so every iteration replays the closed loop's own
 //! commands exactly; a controller left running over the trace again and again would drift into
 //! states the car never sees (wound-up integrators, bounds that bind every step). Divide the
-//! medians by 1000 for the time per step, and the two by each other for the speed ratio.
+//! medians by 1000 for the time per step. For the speed ratio quote the paired rounds below,
+//! not the two medians divided: those move with the host's drift between the benchmarks (one
+//! run gave 20.7× by the medians and 17.5× paired; untimed warm-up windows before the paired
+//! ones moved them by under 5 %, so the pairs do not lose to evicted caches).
 //! `adaptive_parts_x1000/fuzzy_systems` times the generated step's four fuzzy systems alone on
 //! the same window (input cells, rule firing and centroids): the share of the step they take.
 //! `adaptive_text_to_formatted_rust_parts` splits the generator's time the same way. After
