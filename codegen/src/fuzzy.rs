@@ -30,9 +30,13 @@
 //!    block the run of consecutive terms from the first to the last that is non-zero
 //!    somewhere in it (three for a uniform partition; the block's strengths are then one
 //!    slice of the activation, with no per-term index), and per term the blocks where it is
-//!    non-zero. `CentroidTable::centroid` sums only over the blocks between the first and the
-//!    last where a fired term is non-zero and combines the lanes with the kernel's
-//!    `combine_lanes`. Within a block the lanes are independent, so the
+//!    non-zero. A two-input system's module also has a table `BLOCKS` (computed at compile time
+//!    by `CentroidTable::cell_ranges` from the rule table), per input cell the blocks from the
+//!    first to the last where a consequent of the cell's four rules is non-zero, and
+//!    `CentroidTable::centroid_over` sums only over the blocks of the cell at hand (a
+//!    one-input system's `CentroidTable::centroid` finds them from the fired terms). A rule of
+//!    the cell may not have fired; its blocks then add exact zeros. The lanes are combined
+//!    with the kernel's `combine_lanes`. Within a block the lanes are independent, so the
 //!    loop has no serial chain of additions beyond the one per lane that the kernel has too.
 //!    (A `const fn` cannot evaluate a gaussian's `exp`, so a centroid system with a gaussian
 //!    output term takes the general path below.)
@@ -889,9 +893,24 @@ fn specialised(
                 quote!(|row, column| AND.apply(column, row))
             };
             let n_terms = Literal::usize_unsuffixed(output.terms.len());
+            let (n_rows, n_cols) = (
+                Literal::usize_unsuffixed(system.inputs[rows].terms.len()),
+                Literal::usize_unsuffixed(system.inputs[columns].terms.len()),
+            );
+            items.extend(quote! {
+                /// The centroid blocks `[first, end)` each input cell (row, column) can make
+                /// non-zero: those of its up to four rules' consequents, computed at compile time.
+                const BLOCKS: [[(usize, usize); #n_cols]; #n_rows] = CENTROID.cell_ranges(&RULES);
+            });
+            // A cell past the table (never given by the cell functions) sums every block.
             body.extend(quote! {
                 let activation: [f64; #n_terms] = super::fire(&RULES, (#kr, #mr), (#kc, #mc), #and);
-                let crisp = CENTROID.centroid(&activation, IMPLICATION);
+                let blocks = BLOCKS
+                    .get(#kr)
+                    .and_then(|row| row.get(#kc))
+                    .copied()
+                    .unwrap_or((0, CENTROID.blocks.len()));
+                let crisp = CENTROID.centroid_over(&activation, IMPLICATION, blocks);
                 affine(crisp, #universe_range)
             });
         }

@@ -100,8 +100,9 @@
 //! The run-time work is specialised, not interpreted: for a fuzzy system whose terms form a
 //! chain (the `uniform` partition does) only the two terms per input that can be non-zero are
 //! evaluated and only their (at most four) rules fire; the centroid reads output memberships
-//! computed at compile time and sums only over the sample blocks between the first and the
-//! last where a fired term is non-zero. Effectiveness
+//! computed at compile time and sums only over the sample blocks that the consequents of the
+//! input cell's rules span, looked up per cell in a table computed at compile time
+//! (`BLOCKS`). Effectiveness
 //! matrix and bounds are specialised per wheel (constant indices) with only the bounds the
 //! strategy enables.
 //!
@@ -131,6 +132,17 @@
 //! chain of additions; what is left is the shaping of the two terms of each block in the range
 //! of the fired terms (three around a peak). The input memberships cost little: each cell's
 //! two terms are constants the compiler folds into their formulas.
+//!
+//! The range of blocks is looked up per input cell (`BLOCKS`, computed at compile time from the
+//! rule table): finding it from the seven activations at run time was a chain of compares and
+//! conditional moves, and the array of activations was copied on the way. With the lookup the
+//! whole step was 1.13–1.16× faster than before (the two generated controllers alternating
+//! over 3000 windows of the lane change in one process, three runs, on an AMD EPYC host), the
+//! four fuzzy systems fell from 57–60 % to 48–49 % of the step, and the paired ratio to the
+//! interpreter rose to 17.8–19.1× (three bench runs, against 13.0–17.5× the same day).
+//! Variants that did not help, measured the same way: the rules of a cell read from the table
+//! as two slices (1.01×), the cells passed to `infer_cells` by reference (1.00×), every block
+//! shaping all three slots (0.93–0.95×) and the block loop unrolled by two (0.80×).
 //!
 //! Timed in rounds of back-to-back windows, which a drifting host cannot skew (the bench's
 //! `adaptive_step_paired_x1000` line, on a 2.0 GHz host), the step was 13.3–15.5× the

@@ -459,3 +459,62 @@ fn assert_table_matches_kernel<const B: usize, const K: usize, const T: usize>(
         }
     }
 }
+
+/// Table 2's Δk_i rules (rows ec, columns e; its last row as printed), terms 0 NB … 6 PB.
+const DKI_RULES: [[usize; 7]; 7] = [
+    [0, 0, 1, 1, 2, 3, 3],
+    [0, 1, 1, 2, 2, 3, 3],
+    [1, 1, 2, 2, 3, 4, 4],
+    [1, 2, 2, 3, 4, 4, 5],
+    [2, 2, 3, 4, 4, 5, 5],
+    [3, 3, 4, 5, 5, 6, 6],
+    [0, 0, 1, 1, 1, 3, 3],
+];
+
+#[test]
+fn a_cells_blocks_give_the_centroid_of_its_rules_whatever_fires() {
+    let blocks = SEVEN_TABLE.cell_ranges(&DKI_RULES);
+    // Every strength a rule of the cell may have, zero (not fired) included.
+    let strengths = [0.0, 0.1234, 0.25, 0.5, 1.0];
+    for (k_row, row_blocks) in blocks.iter().enumerate().take(6) {
+        for (k_column, &cell_blocks) in row_blocks.iter().enumerate().take(6) {
+            let rules = [
+                DKI_RULES[k_row][k_column],
+                DKI_RULES[k_row][k_column + 1],
+                DKI_RULES[k_row + 1][k_column],
+                DKI_RULES[k_row + 1][k_column + 1],
+            ];
+            // The blocks are those of the cell's consequents, from the first to the last.
+            let first = rules.iter().map(|&t| SEVEN_TABLE.support[t].0).min();
+            let end = rules.iter().map(|&t| SEVEN_TABLE.support[t].1).max();
+            assert_eq!((Some(cell_blocks.0), Some(cell_blocks.1)), (first, end));
+            for pick in 0..strengths.len().pow(4) {
+                let mut activation = [0.0; 7];
+                for (r, &term) in rules.iter().enumerate() {
+                    let strength =
+                        strengths[pick / strengths.len().pow(r as u32) % strengths.len()];
+                    activation[term] = f64::max(activation[term], strength);
+                }
+                for implication in [Implication::Min, Implication::Product] {
+                    assert_eq!(
+                        SEVEN_TABLE
+                            .centroid_over(&activation, implication, cell_blocks)
+                            .to_bits(),
+                        SEVEN_TABLE.centroid(&activation, implication).to_bits(),
+                        "cell ({k_row}, {k_column}), activation {activation:?}, {implication:?}"
+                    );
+                }
+            }
+        }
+    }
+    // Every block, as a generated controller sums for a cell past its table: the same bits.
+    let activation = [0.0, 0.3, 0.7, 0.0, 0.0, 0.2, 0.0];
+    assert_eq!(
+        SEVEN_TABLE
+            .centroid_over(&activation, Implication::Min, (0, 25))
+            .to_bits(),
+        SEVEN_TABLE
+            .centroid(&activation, Implication::Min)
+            .to_bits()
+    );
+}

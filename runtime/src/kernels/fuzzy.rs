@@ -526,6 +526,19 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
                 end = if hi > end { hi } else { end };
             }
         }
+        self.centroid_over(activation, implication, (first, end))
+    }
+
+    /// [`CentroidTable::centroid`] summed over the blocks `[first, end)`, which must hold every
+    /// block where a fired term is non-zero (a wider range gives the same bits: its other
+    /// blocks add exactly zero), such as [`CentroidTable::cell_ranges`] gives.
+    #[inline(always)]
+    pub fn centroid_over(
+        &self,
+        activation: &[f64; T],
+        implication: Implication,
+        (first, end): (usize, usize),
+    ) -> f64 {
         let mut moment = [0.0; CENTROID_LANES];
         let mut area = [0.0; CENTROID_LANES];
         if let (Some(blocks), Some(points)) =
@@ -556,6 +569,46 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
             }
         }
         centroid_of_lanes(&moment, &area, self.universe)
+    }
+}
+
+impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
+    /// Per cell `(k_row, k_column)` of a two-input rule table, the blocks `[first, end)` that
+    /// the consequents of its up to four rules (rows `k_row`, `k_row + 1`, columns `k_column`,
+    /// `k_column + 1`) are non-zero in: a range [`CentroidTable::centroid_over`] may sum over
+    /// whatever those rules' strengths, computed at compile time.
+    pub const fn cell_ranges<const R: usize, const C: usize>(
+        &self,
+        rules: &[[usize; C]; R],
+    ) -> [[(usize, usize); C]; R] {
+        let mut ranges = [[(B, 0); C]; R];
+        let mut kr = 0;
+        while kr < R {
+            let mut kc = 0;
+            while kc < C {
+                let mut r = kr;
+                while r < R && r <= kr + 1 {
+                    let mut c = kc;
+                    while c < C && c <= kc + 1 {
+                        let term = rules[r][c];
+                        if term < T {
+                            let (lo, hi) = self.support[term];
+                            if lo < ranges[kr][kc].0 {
+                                ranges[kr][kc].0 = lo;
+                            }
+                            if hi > ranges[kr][kc].1 {
+                                ranges[kr][kc].1 = hi;
+                            }
+                        }
+                        c += 1;
+                    }
+                    r += 1;
+                }
+                kc += 1;
+            }
+            kr += 1;
+        }
+        ranges
     }
 }
 
