@@ -538,8 +538,11 @@ fn cell_function(
          `(k, [μ_k(x), μ_(k+1)(x)])`, every other term being exactly zero there. Every later \
          input with the same universe and terms uses it too."
     );
+    // Inlined into `cells`: returned through memory, the cell's three words were stored one by
+    // one and reloaded two at a time, which the processor cannot forward from the stores.
     quote! {
         #[doc = #doc]
+        #[inline(always)]
         pub fn #cell(x: f64) -> (usize, [f64; 2]) {
             let [#(#term_locals),*] = #terms;
             match super::chain_position(x, &#peaks) {

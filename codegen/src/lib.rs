@@ -144,6 +144,14 @@
 //! as two slices (1.01×), the cells passed to `infer_cells` by reference (1.00×), every block
 //! shaping all three slots (0.93–0.95×) and the block loop unrolled by two (0.80×).
 //!
+//! A profile then showed the processor waiting on two values returned through memory: the
+//! cell functions' `(k, [μ_k, μ_(k+1)])` and the solve's warm start (`feasible_start`), each
+//! stored a word at a time by the callee and reloaded two words at a time by the caller, which
+//! store-to-load forwarding cannot serve. Both are `#[inline(always)]` now; the step was
+//! 1.08–1.09× faster again (the same alternating windows, four runs), the same bits. Inlining
+//! `infer_cells` as well was slower (0.96–1.01×), `cells` gave 1.01×, and hoisting the
+//! allocator's set-up above the fuzzy systems 1.00–1.04×; none of them was kept.
+//!
 //! Timed in rounds of back-to-back windows, which a drifting host cannot skew (the bench's
 //! `adaptive_step_paired_x1000` line, on a 2.0 GHz host), the step was 13.3–15.5× the
 //! interpreter's speed over eleven runs on four days, and 13.3–17.1× over four runs after the

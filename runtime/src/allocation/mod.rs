@@ -477,6 +477,11 @@ pub fn solve_active_set(
 
 /// The warm start made consistent with `problem`'s bounds: the previous torques clamped (0 for
 /// a non-finite one), and the previous active bounds held where they are finite.
+///
+/// Inlined into the solve: returned through memory, its torques were stored one by one and
+/// reloaded two at a time, which the processor cannot forward from the stores (the generated
+/// step was 1.04× faster inlined).
+#[inline(always)]
 fn feasible_start(problem: &Problem, state: &ActiveSetState) -> ([f64; WHEELS], [Active; WHEELS]) {
     let (lower, upper) = (problem.lower, problem.upper);
     let mut u = [0.0; WHEELS];
