@@ -118,7 +118,7 @@
 //!
 //! # Where the time goes
 //!
-//! A generated step of `adaptive` (about 0.4 µs on a fast host) spends about half of its time
+//! A generated step of `adaptive` (about 0.3 µs on a fast host) spends about half of its time
 //! in the four fuzzy systems (the bench's `adaptive_parts_x1000/fuzzy_systems`), most of it in
 //! their 100-sample centroids; about a sixth in the active-set solve (the runtime's fixed-size
 //! kernel, one 2 × 2 system per iteration, shared with the interpreter, whose arithmetic the
@@ -150,7 +150,10 @@
 //! store-to-load forwarding cannot serve. Both are `#[inline(always)]` now; the step was
 //! 1.08–1.09× faster again (the same alternating windows, four runs), the same bits. Inlining
 //! `infer_cells` as well was slower (0.96–1.01×), `cells` gave 1.01×, and hoisting the
-//! allocator's set-up above the fuzzy systems 1.00–1.04×; none of them was kept.
+//! allocator's set-up above the fuzzy systems 1.00–1.04×; none of them was kept. With both
+//! changes the step took 0.29–0.45 µs and the paired ratio was 15.6–20.5× over eight bench runs
+//! on that host: the rounds of one run agree within about 5 %, but the host's state moves the
+//! interpreter's speed against the generated step's from one run to the next.
 //!
 //! Timed in rounds of back-to-back windows, which a drifting host cannot skew (the bench's
 //! `adaptive_step_paired_x1000` line, on a 2.0 GHz host), the step was 13.3–15.5× the
