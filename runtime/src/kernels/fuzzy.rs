@@ -570,9 +570,7 @@ impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
         }
         centroid_of_lanes(&moment, &area, self.universe)
     }
-}
 
-impl<const B: usize, const K: usize, const T: usize> CentroidTable<B, K, T> {
     /// Per cell `(k_row, k_column)` of a two-input rule table, the blocks `[first, end)` that
     /// the consequents of its up to four rules (rows `k_row`, `k_row + 1`, columns `k_column`,
     /// `k_column + 1`) are non-zero in: a range [`CentroidTable::centroid_over`] may sum over
