@@ -68,7 +68,7 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
         root.reserve(name);
     }
     let name = &strategy.name;
-    let mut parts = vec![quote! {
+    let mut tokens = quote! {
         #[allow(unused_imports)]
         use yawc_runtime::allocation::{
             cost_weights, demand_residual, equal_split, fallback_torques, friction_tightened, try_solve_active_set, workload_weights,
@@ -85,10 +85,10 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
         pub const STRATEGY_NAME: &str = #name;
         /// SHA-256 of the exact strategy text this file was generated from (hex).
         pub const SOURCE_SHA256: &str = #source_hash;
-    }];
-    parts.push(vehicle_constants(&strategy.vehicle));
-    parts.push(crate::reference::bicycle_const());
-    parts.push(crate::allocator::allocation_consts(
+    };
+    tokens.extend(vehicle_constants(&strategy.vehicle));
+    tokens.extend(crate::reference::bicycle_const());
+    tokens.extend(crate::allocator::allocation_consts(
         &strategy.allocation,
         &strategy.vehicle,
     ));
@@ -99,28 +99,28 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
         .map(|s| root.ident(&s.name, Case::Snake))
         .collect();
     for (schedule, ident) in strategy.schedules.iter().zip(&schedule_names) {
-        parts.push(schedule_fn(schedule, ident));
+        tokens.extend(schedule_fn(schedule, ident));
     }
 
     let mut needs = Needs::default();
     let mut systems = Vec::with_capacity(strategy.fuzzy.len());
     for system in &strategy.fuzzy {
         let mut emitted = fuzzy_module(system, &mut root, &mut needs)?;
-        // The step needs the system's names, not its tokens: the part owns them.
-        parts.push(std::mem::take(&mut emitted.tokens));
+        // The step needs the system's names, not its tokens: the file takes them.
+        tokens.extend(std::mem::take(&mut emitted.tokens));
         systems.push(emitted);
     }
     if needs.chain {
-        parts.push(chain_support());
+        tokens.extend(chain_support());
     }
     if needs.centroid {
-        parts.push(centroid_support());
+        tokens.extend(centroid_support());
     }
-    parts.extend(needs.samples.into_iter().map(|table| table.tokens));
+    tokens.extend(needs.samples.into_iter().map(|table| table.tokens));
 
     if let Some(speed) = &strategy.speed {
         let ident = quote::format_ident!("SPEED_GAINS");
-        parts.push(gains_const(
+        tokens.extend(gains_const(
             speed,
             &ident,
             " Speed PID gains and limits (stage 3).",
@@ -128,18 +128,18 @@ pub fn items(strategy: &Strategy, source_hash: &str) -> Result<TokenStream, Erro
     }
     if let Some(yaw) = &strategy.yaw_moment {
         let ident = quote::format_ident!("YAW_GAINS");
-        parts.push(gains_const(
+        tokens.extend(gains_const(
             &yaw.pid,
             &ident,
             " Base gains and limits of the yaw-moment fuzzy-PID (stage 4); the tuning systems add Δk.",
         ));
     }
-    parts.push(crate::step::controller(
+    tokens.extend(crate::step::controller(
         strategy,
         &systems,
         &schedule_names,
     )?);
-    Ok(parts.into_iter().collect())
+    Ok(tokens)
 }
 
 /// The crate root of a standalone controller crate: crate docs, `#![no_std]`,
