@@ -140,8 +140,9 @@ const PAIRED_ROUNDS: usize = 61;
 /// the ratio the rest of the step bounds the speed-up to: interpreter / (generated − fuzzy),
 /// about what the generated step would reach if its fuzzy systems cost nothing (about: the
 /// systems are timed on [`fuzzy_inputs`], outside the step). The order of the
-/// three windows rotates from round to round. Prints the medians over the rounds and the
-/// quartiles of the ratio.
+/// three windows rotates from round to round. Prints the medians over the rounds, the
+/// quartiles of the ratio, and the two controllers' times per step that the ratio divides (so a
+/// ratio can be read against the host's speed in that run).
 fn paired_ratio(
     strategy: &yawc_dsl::ir::Strategy,
     generated_start: yawc_strategies::adaptive::Controller,
@@ -163,6 +164,7 @@ fn paired_ratio(
         .map(|_| run_up(Interpreter::new(strategy), prefix))
         .collect();
     let (mut ratios, mut shares, mut bounds) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut generated_steps, mut interpreter_steps) = (Vec::new(), Vec::new());
     for (round, mut interpreter) in interpreters.into_iter().enumerate() {
         let mut generated = generated_start;
         // [generated, fuzzy systems, interpreter], timed in a rotating order.
@@ -179,6 +181,8 @@ fn paired_ratio(
             };
         }
         let [generated_time, fuzzy_time, interpreter_time] = times;
+        generated_steps.push(generated_time / trace.len() as f64);
+        interpreter_steps.push(interpreter_time / trace.len() as f64);
         ratios.push(interpreter_time / generated_time);
         shares.push(fuzzy_time / generated_time);
         bounds.push(interpreter_time / (generated_time - fuzzy_time));
@@ -190,12 +194,15 @@ fn paired_ratio(
     println!(
         "adaptive_step_paired_x1000: interpreter / generated {:.1}x median over {PAIRED_ROUNDS} \
          paired rounds (quartiles {:.1}x-{:.1}x); the fuzzy systems {:.0} % of the generated \
-         step; interpreter / (generated - fuzzy systems) {:.1}x",
+         step; interpreter / (generated - fuzzy systems) {:.1}x; per step, medians over the \
+         rounds: generated {:.3} us, interpreter {:.2} us",
         quantile(&mut ratios, 0.5),
         quantile(&mut ratios, 0.25),
         quantile(&mut ratios, 0.75),
         100.0 * quantile(&mut shares, 0.5),
         quantile(&mut bounds, 0.5),
+        1e6 * quantile(&mut generated_steps, 0.5),
+        1e6 * quantile(&mut interpreter_steps, 0.5),
     );
 }
 
