@@ -183,6 +183,20 @@
 //! an AMD EPYC host of the same model, the four fuzzy systems took 0.48 against 0.37 µs and the
 //! step was 14.8× paired against 16.3× the run before.
 //!
+//! Nor does giving up the bits help. The midpoint sum over a uniform partition has a closed
+//! form: between two neighbouring peaks the aggregated set of strengths `a` and `b` is
+//! `max(min(a, 1 − s), min(b, s))`, four linear pieces whose breakpoints follow from `a` and
+//! `b`, so each interval's moment and area are a few prefix sums of its samples (tabled at
+//! compile time) picked at three sample counts. Tried in all four systems, it agreed with the
+//! lane sums to 2.1e-13 (largest relative difference of a torque over the lane change) and made
+//! the step slower: 0.68× with the fired terms found at run time, 0.92× with the intervals of
+//! each input cell tabled like `BLOCKS` (the two generated controllers alternating over 2000
+//! windows, three runs each, on an AMD EPYC host). An interval costs about 70 scalar
+//! instructions with a serial chain through the float-to-count conversions and the table loads
+//! they index, against about 30 vector instructions for a block, and the few intervals a
+//! cell's rules reach replace up to seventeen blocks: not enough to win, and the interpreter
+//! would then agree only to a tolerance. It was not kept.
+//!
 //! Generation time is mostly syn parsing and prettyplease printing (and their allocations), in
 //! proportion to the tokens emitted (the bench's `adaptive_text_to_formatted_rust_parts`, one
 //! run on a 2.0 GHz host: of 14.8 ms from text to formatted Rust, parse + check 1.5 ms, syn's
