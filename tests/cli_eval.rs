@@ -164,6 +164,14 @@ fn bad_input_gives_a_located_error_and_exit_1() {
             "line 2, column 1: `NaN` is not a finite number".to_string(),
         ),
         (String::new(), "stdin is empty".to_string()),
+        (
+            "0.01,0.5\n".to_string(),
+            format!(
+                "line 1, column 1: `0.01` is a number, but the first line is the header naming \
+                 the inputs of fuzzy system `{}`; start with the line `{a},{b}`",
+                system.name
+            ),
+        ),
     ];
     for (stdin, expected) in cases {
         let output = eval(&path, &system.name, &stdin);

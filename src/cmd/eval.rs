@@ -1,9 +1,10 @@
 //! `yawc eval FILE --fuzzy NAME`: CSV of inputs on stdin → CSV of outputs on stdout.
 //!
 //! Like MATLAB's `evalfis`: the first line names the system's inputs (any order, each exactly
-//! once); every following line is one evaluation in physical units. The output has a header
-//! with the output's name and one value per row, printed so it reads back bit for bit. Blank
-//! lines are skipped. Errors name the line (and column) and exit 1.
+//! once; a first line of numbers is refused with the header it needs); every following line is
+//! one evaluation in physical units. The output has a header with the output's name and one
+//! value per row, printed so it reads back bit for bit. Blank lines are skipped. Errors name the
+//! line (and column) and exit 1.
 
 use std::io::{BufRead, Write};
 use std::path::PathBuf;
@@ -118,6 +119,15 @@ fn header(
     let mut column_of = vec![usize::MAX; inputs.len()];
     for (column, name) in cells.iter().enumerate() {
         let Some(k) = inputs.iter().position(|i| i == name) else {
+            if name.parse::<f64>().is_ok() {
+                return Err(format!(
+                    "stdin line {line_number}, column {}: `{name}` is a number, but the first \
+                     line is the header naming the inputs of fuzzy system `{system}`; start \
+                     with the line `{}`",
+                    column + 1,
+                    inputs.join(",")
+                ));
+            }
             return Err(format!(
                 "stdin line {line_number}, column {}: `{name}` is not an input of fuzzy system `{system}`; inputs: {}",
                 column + 1,
