@@ -78,6 +78,19 @@ fn check_exit_codes_for_mixed_files_and_usage() {
     let missing = yawc(&["check", "/nonexistent/strategy.yaw", &good]);
     assert_eq!(missing.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&missing.stderr).contains("cannot read"));
+    // A directory is named as one, with the glob that gives its strategy files.
+    let directory = path("strategies");
+    let listed = yawc(&["check", &directory]);
+    assert_eq!(listed.status.code(), Some(1));
+    let expected = format!(
+        "error: {directory} is a directory; give the strategy files in it, e.g. {}",
+        Path::new(&directory).join("*.yaw").display()
+    );
+    assert!(
+        String::from_utf8_lossy(&listed.stderr).contains(&expected),
+        "{}",
+        String::from_utf8_lossy(&listed.stderr)
+    );
 }
 
 #[test]

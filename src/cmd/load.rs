@@ -12,6 +12,13 @@ pub struct LoadError;
 /// The bytes of `path` decoded as UTF-8 source, or the diagnostic rendered to stderr.
 pub fn source(path: &Path) -> Result<String, LoadError> {
     let name = path.display().to_string();
+    if path.is_dir() {
+        eprintln!(
+            "error: {name} is a directory; give the strategy files in it, e.g. {}",
+            path.join("*.yaw").display()
+        );
+        return Err(LoadError);
+    }
     let bytes = std::fs::read(path).map_err(|e| {
         eprintln!("error: cannot read {name}: {e}");
         LoadError
