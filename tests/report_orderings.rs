@@ -49,8 +49,9 @@ fn scenario(name: &str) -> Scenario {
     sim::scenario(name, &Overrides::default()).expect("built-in scenario")
 }
 
+/// `strategy` on the built-in scenario with the report's driver.
 fn run(strategy: &Strategy, scenario_name: &str) -> Run {
-    sim::run(&scenario(scenario_name), &mut Interpreter::new(strategy))
+    run_with_driver(strategy, scenario_name, PreviewAxis::default())
 }
 
 fn run_with_driver(strategy: &Strategy, scenario_name: &str, driver: PreviewAxis) -> Run {
