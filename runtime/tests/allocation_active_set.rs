@@ -2,8 +2,8 @@
 
 use yawc_runtime::allocation::clarabel::{self, PowerLimit};
 use yawc_runtime::allocation::{
-    effectiveness, solve_active_set, try_solve_active_set, ActiveSetState, Geometry, Problem,
-    WHEELS,
+    effectiveness, solve_active_set, try_solve_active_set, Active, ActiveSetState, Geometry,
+    Problem, WHEELS,
 };
 
 /// splitmix64: a small, seeded, dependency-free generator for reproducible problems.
@@ -68,6 +68,20 @@ fn within_bounds(problem: &Problem, u: &[f64; WHEELS]) -> bool {
     (0..WHEELS).all(|i| u[i] >= problem.lower[i] && u[i] <= problem.upper[i] && u[i].is_finite())
 }
 
+/// The relative difference between the objective at `torque` and at clarabel's solution of
+/// the same problem (which must be within bounds); the problem is printed on a failure.
+fn objective_gap_to_clarabel(problem: &Problem, torque: &[f64; WHEELS]) -> f64 {
+    let reference =
+        clarabel::solve(problem, None).unwrap_or_else(|e| panic!("clarabel {e}: {problem:?}"));
+    assert!(within_bounds(problem, &reference));
+    let (j_as, j_cl) = (problem.objective(torque), problem.objective(&reference));
+    let relative = (j_as - j_cl).abs() / j_cl.abs().max(1e-12);
+    if relative > 1e-6 {
+        eprintln!("active set {j_as} vs clarabel {j_cl}\n{problem:?}");
+    }
+    relative
+}
+
 #[test]
 fn active_set_matches_clarabel_on_ten_thousand_problems() {
     let mut rng = Rng(0x5eed_a110c);
@@ -91,19 +105,9 @@ fn active_set_matches_clarabel_on_ten_thousand_problems() {
             within_bounds(&problem, &solution.torque),
             "problem {n}: {solution:?}"
         );
-        let reference = clarabel::solve(&problem, None)
-            .unwrap_or_else(|e| panic!("problem {n}: clarabel {e}: {problem:?}"));
-        assert!(within_bounds(&problem, &reference));
-        let (j_as, j_cl) = (
-            problem.objective(&solution.torque),
-            problem.objective(&reference),
-        );
-        let relative = (j_as - j_cl).abs() / j_cl.abs().max(1e-12);
+        let relative = objective_gap_to_clarabel(&problem, &solution.torque);
         worst = worst.max(relative);
-        assert!(
-            relative <= 1e-6,
-            "problem {n}: active set {j_as} vs clarabel {j_cl} (rel {relative:e})\n{problem:?}"
-        );
+        assert!(relative <= 1e-6, "problem {n}: rel {relative:e}");
     }
     eprintln!("worst relative objective difference: {worst:e}");
 }
@@ -128,6 +132,128 @@ fn warm_start_from_the_solution_converges_in_one_step() {
             );
         }
     }
+}
+
+/// A straight-ahead problem: each side's front and rear columns of B nearly equal, costs down
+/// to 1e-6 (a lightly used tyre), yaw-moment demands a straight road asks for.
+fn straight_ahead_problem(rng: &mut Rng) -> Problem {
+    let geometry = Geometry {
+        cg_to_front: rng.uniform(0.9, 1.6),
+        half_track: rng.uniform(0.6, 0.9),
+        wheel_radius: rng.uniform(0.25, 0.35),
+    };
+    let mut cost = [0.0; WHEELS];
+    let mut upper = [0.0; WHEELS];
+    for i in 0..WHEELS {
+        cost[i] = rng.log_uniform(1e-6, 1e-2);
+        upper[i] = rng.uniform(50.0, 400.0);
+    }
+    Problem {
+        effectiveness: effectiveness(&geometry, rng.uniform(-1e-3, 1e-3)),
+        demand: [rng.uniform(-6000.0, 6000.0), rng.uniform(-400.0, 400.0)],
+        cost,
+        demand_weight: [rng.log_uniform(0.1, 10.0), rng.log_uniform(0.1, 10.0)],
+        xi: rng.log_uniform(1e-3, 1.0),
+        lower: upper.map(|limit| -limit),
+        upper,
+    }
+}
+
+/// Warm-started sequences of slowly drifting straight-ahead problems, as a controller on a
+/// straight road sees them. There the range-space step must keep its accuracy with nearly
+/// parallel columns and a tiny Γ, or the bound multipliers take the wrong sign and the solver
+/// cycles between two active sets until its iteration limit (the step in Cramer's form did
+/// that on 755 of these 100,000 problems).
+#[test]
+fn drifting_straight_ahead_problems_converge_and_match_clarabel() {
+    let mut rng = Rng(42);
+    let mut worst = 0.0_f64;
+    for sequence in 0..2000 {
+        let mut problem = straight_ahead_problem(&mut rng);
+        let mut state = ActiveSetState::new();
+        for step in 0..50 {
+            let solution = solve_active_set(&problem, &mut state, 20);
+            assert!(
+                solution.converged && within_bounds(&problem, &solution.torque),
+                "sequence {sequence} step {step}: {solution:?}\n{problem:?}"
+            );
+            if step % 25 == 24 && sequence % 4 == 0 {
+                let relative = objective_gap_to_clarabel(&problem, &solution.torque);
+                worst = worst.max(relative);
+                assert!(relative <= 1e-6, "sequence {sequence}: rel {relative:e}");
+            }
+            for i in 0..WHEELS {
+                problem.upper[i] *= 1.0 + rng.uniform(-1e-4, 1e-4);
+                problem.lower[i] = -problem.upper[i];
+                problem.cost[i] *= 1.0 + rng.uniform(-1e-3, 1e-3);
+            }
+            problem.demand[0] += rng.uniform(-5.0, 5.0);
+            problem.demand[1] += rng.uniform(-5.0, 5.0);
+        }
+    }
+    eprintln!("worst relative objective difference: {worst:e}");
+}
+
+/// One step of `split-mu-braking` (adaptive, 0.3 g braking on μ 0.2 | 0.75) whose warm start
+/// the step in Cramer's form cycled on for all 20 iterations: the rear-right bound's multiplier
+/// came out −3.5e-5 where it is 0.
+#[test]
+fn split_mu_braking_step_that_cycled_converges_at_once() {
+    let problem = Problem {
+        effectiveness: [
+            [
+                3.3333333333037265,
+                3.3333333333037265,
+                3.3333333333333335,
+                3.3333333333333335,
+            ],
+            [
+                -2.4666520554938702,
+                2.466681277795645,
+                -2.466666666666667,
+                2.466666666666667,
+            ],
+        ],
+        demand: [-2891.6068187841865, -0.10851510651518503],
+        cost: [
+            0.0015626676871419295,
+            7.433449529794301e-6,
+            0.002810940996150345,
+            0.00028462953104974964,
+        ],
+        demand_weight: [0.5999999999999999, 1.0],
+        xi: 0.05500000000000001,
+        lower: [-266.9023105540632, -340.0, -148.39330916805307, -340.0],
+        upper: [266.9023105540632, 340.0, 148.39330916805307, 340.0],
+    };
+    let mut warm = ActiveSetState {
+        torque: [
+            -266.8972349519653,
+            -89.57873628064326,
+            -148.3987795531088,
+            -340.0,
+        ],
+        active: [Active::Lower, Active::Free, Active::Lower, Active::Lower],
+    };
+    let solution = solve_active_set(&problem, &mut warm, 20);
+    assert!(
+        solution.converged && solution.iterations == 1,
+        "{solution:?}"
+    );
+    let cold = solve_active_set(&problem, &mut ActiveSetState::new(), 20);
+    assert!(cold.converged, "{cold:?}");
+    for i in 0..WHEELS {
+        assert!((solution.torque[i] - cold.torque[i]).abs() <= 1e-9 * (1.0 + cold.torque[i].abs()));
+    }
+    let reference = clarabel::solve(&problem, None).expect("clarabel solves it");
+    let (j_as, j_cl) = (
+        problem.objective(&solution.torque),
+        problem.objective(&reference),
+    );
+    assert!(
+        (j_as - j_cl).abs() <= 1e-6 * j_cl,
+        "active set {j_as} vs clarabel {j_cl}"
+    );
 }
 
 #[test]

@@ -538,6 +538,11 @@ pub fn try_solve_active_set(
         }
         if feasible {
             u = target;
+            if free.iter().all(|f| *f) {
+                // No bound is active, so there is no multiplier to check.
+                converged = true;
+                break;
+            }
             // Lagrange multipliers of the active bounds: λᵢ = sᵢ (Aᵀ(c − A u))ᵢ, sᵢ = +1 upper,
             // −1 lower, with the stacked A and c of eq 17.
             let residual = form.demand_residual(&u);
@@ -632,12 +637,23 @@ const MULTIPLIER_TOLERANCE: f64 = 1e-12;
 /// ```
 ///
 /// whose solution is `z_F = Ĉ_Fᵀ M⁻¹ t'` with the 2 × 2 matrix `M = I + Ĉ_F Ĉ_Fᵀ` (the
-/// push-through identity). Only a 2 × 2 system is solved however many torques are free, and it
-/// is well conditioned: its eigenvalues are at least 1 and its determinant is evaluated as
-/// `1 + ‖ĉ₀‖² + ‖ĉ₁‖² + Σ_{i<j} (ĉ₀ᵢ ĉ₁ⱼ − ĉ₀ⱼ ĉ₁ᵢ)²` (Lagrange's identity for
-/// `‖ĉ₀‖²‖ĉ₁‖² − (ĉ₀·ĉ₁)²`), a sum of non-negative terms with no cancellation. Cramer's rule
-/// is forward stable for 2 × 2 systems, and no normal equations of the ill-conditioned 4 × 4
-/// Hessian (`ξ` and Γ span ten decades) are ever formed.
+/// push-through identity). Only a 2 × 2 system is solved however many torques are free, and no
+/// normal equations of the ill-conditioned 4 × 4 Hessian (`ξ` and Γ span ten decades) are ever
+/// formed. Its determinant is evaluated as `1 + ‖x‖² + ‖y‖² + Σ_{i<j} m_ij²`, with x and y the
+/// rows of Ĉ_F and `m_ij = x_i y_j − x_j y_i` its 2 × 2 minors (Lagrange's identity for
+/// `‖x‖²‖y‖² − (x·y)²`), a sum of non-negative terms with no cancellation.
+///
+/// M's eigenvalues are at least 1, but its condition is `1 + ‖Ĉ_F‖²`, which a wheel with a
+/// small Γ (a lightly used tyre on a good road) makes 1e9 or more. Cramer's rule for `M⁻¹ t'`
+/// followed by `Ĉ_Fᵀ(·)` then cancels terms of size `‖Ĉ_F‖²` against each other: with one
+/// torque free it lost six digits, and on a straight road, where each side's front and rear
+/// columns of B are nearly equal, the bound multipliers came out with the wrong sign and the
+/// solver cycled between two active sets to its iteration limit (755 of 100,000 drifting
+/// straight-ahead problems, and seven steps of `split-mu-braking`). So `z` is taken from the
+/// adjugate of M expanded in the minors: `z_i = (x_i t'₀ + y_i t'₁ + Σ_j m_ij (t'₀ y_j − t'₁
+/// x_j)) / det M`, the same quantity with the large terms cancelled algebraically: exact to
+/// rounding for one free torque, and limited otherwise by the minors themselves, the problem's
+/// own conditioning.
 #[derive(Clone, Copy, Debug)]
 struct RangeForm {
     /// `C = √ξ W_v B`.
@@ -701,23 +717,35 @@ impl RangeForm {
             x[i] = mask[i] * self.scaled[0][i];
             y[i] = mask[i] * self.scaled[1][i];
         }
-        let (mut xx, mut yy, mut xy, mut minors) = (0.0, 0.0, 0.0, 0.0);
-        for i in 0..WHEELS {
-            xx += x[i] * x[i];
-            yy += y[i] * y[i];
-            xy += x[i] * y[i];
-            for j in i + 1..WHEELS {
-                let minor = x[i] * y[j] - x[j] * y[i];
-                minors += minor * minor;
-            }
-        }
+        // `z = Ĉ_Fᵀ M⁻¹ t'` with the adjugate of M written out in the 2 × 2 minors
+        // `m_ij = x_i y_j − x_j y_i` of Ĉ_F (x, y its rows):
+        // z_i = (x_i t0 + y_i t1 + Σ_j m_ij (t0 y_j − t1 x_j)) / det M.
+        let m01 = x[0] * y[1] - x[1] * y[0];
+        let m02 = x[0] * y[2] - x[2] * y[0];
+        let m03 = x[0] * y[3] - x[3] * y[0];
+        let m12 = x[1] * y[2] - x[2] * y[1];
+        let m13 = x[1] * y[3] - x[3] * y[1];
+        let m23 = x[2] * y[3] - x[3] * y[2];
+        let xx = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3];
+        let yy = y[0] * y[0] + y[1] * y[1] + y[2] * y[2] + y[3] * y[3];
+        let minors = m01 * m01 + m02 * m02 + m03 * m03 + m12 * m12 + m13 * m13 + m23 * m23;
         let det = 1.0 + xx + yy + minors;
-        let m0 = ((1.0 + yy) * rhs[0] - xy * rhs[1]) / det;
-        let m1 = ((1.0 + xx) * rhs[1] - xy * rhs[0]) / det;
+        let w = [
+            rhs[0] * y[0] - rhs[1] * x[0],
+            rhs[0] * y[1] - rhs[1] * x[1],
+            rhs[0] * y[2] - rhs[1] * x[2],
+            rhs[0] * y[3] - rhs[1] * x[3],
+        ];
+        let z = [
+            x[0] * rhs[0] + y[0] * rhs[1] + m01 * w[1] + m02 * w[2] + m03 * w[3],
+            x[1] * rhs[0] + y[1] * rhs[1] - m01 * w[0] + m12 * w[2] + m13 * w[3],
+            x[2] * rhs[0] + y[2] * rhs[1] - m02 * w[0] - m12 * w[1] + m23 * w[3],
+            x[3] * rhs[0] + y[3] * rhs[1] - m03 * w[0] - m13 * w[1] - m23 * w[2],
+        ];
         let mut out = *u;
         for i in 0..WHEELS {
             if free[i] {
-                out[i] = self.inverse_cost[i] * (x[i] * m0 + y[i] * m1);
+                out[i] = self.inverse_cost[i] * (z[i] / det);
             }
         }
         out
