@@ -3,7 +3,7 @@
 use yawc_runtime::allocation::clarabel::{self, PowerLimit};
 use yawc_runtime::allocation::{
     effectiveness, solve_active_set, try_solve_active_set, Active, ActiveSetState, Geometry,
-    Problem, WHEELS,
+    Problem, Solution, WHEELS,
 };
 
 /// splitmix64: a small, seeded, dependency-free generator for reproducible problems.
@@ -68,15 +68,16 @@ fn within_bounds(problem: &Problem, u: &[f64; WHEELS]) -> bool {
     (0..WHEELS).all(|i| u[i] >= problem.lower[i] && u[i] <= problem.upper[i] && u[i].is_finite())
 }
 
-/// The relative difference between the objective at `torque` and at clarabel's solution of
-/// the same problem (which must be within bounds); the problem is printed on a failure.
+/// How much larger the objective at `torque` is than at clarabel's solution of the same
+/// problem (which must be within bounds), relative to clarabel's: negative when the active set
+/// found the lower one. The problem is printed when it is above 1e-6 in size.
 fn objective_gap_to_clarabel(problem: &Problem, torque: &[f64; WHEELS]) -> f64 {
     let reference =
         clarabel::solve(problem, None).unwrap_or_else(|e| panic!("clarabel {e}: {problem:?}"));
     assert!(within_bounds(problem, &reference));
     let (j_as, j_cl) = (problem.objective(torque), problem.objective(&reference));
-    let relative = (j_as - j_cl).abs() / j_cl.abs().max(1e-12);
-    if relative > 1e-6 {
+    let relative = (j_as - j_cl) / j_cl.abs().max(1e-12);
+    if relative.abs() > 1e-6 {
         eprintln!("active set {j_as} vs clarabel {j_cl}\n{problem:?}");
     }
     relative
@@ -105,7 +106,7 @@ fn active_set_matches_clarabel_on_ten_thousand_problems() {
             within_bounds(&problem, &solution.torque),
             "problem {n}: {solution:?}"
         );
-        let relative = objective_gap_to_clarabel(&problem, &solution.torque);
+        let relative = objective_gap_to_clarabel(&problem, &solution.torque).abs();
         worst = worst.max(relative);
         assert!(relative <= 1e-6, "problem {n}: rel {relative:e}");
     }
@@ -134,64 +135,130 @@ fn warm_start_from_the_solution_converges_in_one_step() {
     }
 }
 
-/// A straight-ahead problem: each side's front and rear columns of B nearly equal, costs down
-/// to 1e-6 (a lightly used tyre), yaw-moment demands a straight road asks for.
-fn straight_ahead_problem(rng: &mut Rng) -> Problem {
-    let geometry = Geometry {
-        cg_to_front: rng.uniform(0.9, 1.6),
-        half_track: rng.uniform(0.6, 0.9),
-        wheel_radius: rng.uniform(0.25, 0.35),
-    };
-    let mut cost = [0.0; WHEELS];
-    let mut upper = [0.0; WHEELS];
-    for i in 0..WHEELS {
-        cost[i] = rng.log_uniform(1e-6, 1e-2);
-        upper[i] = rng.uniform(50.0, 400.0);
+/// The ranges a family of straight-ahead problems is drawn from: each side's front and rear
+/// columns of B equal or nearly so, and costs down to `min_cost` (a lightly used tyre).
+struct StraightAhead {
+    /// Largest |δ_f| (rad); 0 gives exactly equal columns.
+    steer: f64,
+    min_cost: f64,
+    min_limit: f64,
+    /// Largest |F_x,des| and |M_z,des|.
+    demand: [f64; 2],
+    demand_weight: [f64; 2],
+    xi: [f64; 2],
+}
+
+impl StraightAhead {
+    fn problem(&self, rng: &mut Rng) -> Problem {
+        let geometry = Geometry {
+            cg_to_front: rng.uniform(0.9, 1.6),
+            half_track: rng.uniform(0.6, 0.9),
+            wheel_radius: rng.uniform(0.25, 0.35),
+        };
+        let mut cost = [0.0; WHEELS];
+        let mut upper = [0.0; WHEELS];
+        for i in 0..WHEELS {
+            cost[i] = rng.log_uniform(self.min_cost, 1e-2);
+            upper[i] = rng.uniform(self.min_limit, 400.0);
+        }
+        let [fx, mz] = self.demand;
+        let [w_lo, w_hi] = self.demand_weight;
+        Problem {
+            effectiveness: effectiveness(&geometry, rng.uniform(-self.steer, self.steer)),
+            demand: [rng.uniform(-fx, fx), rng.uniform(-mz, mz)],
+            cost,
+            demand_weight: [rng.log_uniform(w_lo, w_hi), rng.log_uniform(w_lo, w_hi)],
+            xi: rng.log_uniform(self.xi[0], self.xi[1]),
+            lower: upper.map(|limit| -limit),
+            upper,
+        }
     }
-    Problem {
-        effectiveness: effectiveness(&geometry, rng.uniform(-1e-3, 1e-3)),
-        demand: [rng.uniform(-6000.0, 6000.0), rng.uniform(-400.0, 400.0)],
-        cost,
-        demand_weight: [rng.log_uniform(0.1, 10.0), rng.log_uniform(0.1, 10.0)],
-        xi: rng.log_uniform(1e-3, 1.0),
-        lower: upper.map(|limit| -limit),
-        upper,
+
+    /// Warm-started sequences of `steps` problems drifting at `rate` per step (bounds by
+    /// `rate`, costs by ten times it, demands by 50,000 times it in N and N·m), as a controller
+    /// on a straight road sees them. Every solve must converge within 20 iterations; those
+    /// `compare` picks (sequence, step, solution) must reach clarabel's objective. Returns the
+    /// largest relative excess over it.
+    fn drift(
+        &self,
+        seed: u64,
+        sequences: usize,
+        steps: usize,
+        rate: f64,
+        compare: impl Fn(usize, usize, &Solution) -> bool,
+    ) -> f64 {
+        let mut rng = Rng(seed);
+        let mut worst = 0.0_f64;
+        for sequence in 0..sequences {
+            let mut problem = self.problem(&mut rng);
+            let mut state = ActiveSetState::new();
+            for step in 0..steps {
+                let solution = solve_active_set(&problem, &mut state, 20);
+                assert!(
+                    solution.converged && within_bounds(&problem, &solution.torque),
+                    "sequence {sequence} step {step}: {solution:?}\n{problem:?}"
+                );
+                if compare(sequence, step, &solution) {
+                    // No worse than clarabel: with costs of 1e-8 the objective falls to 1e-8
+                    // too, under the interior point's absolute tolerances, and the active set
+                    // can be the lower of the two by several per cent.
+                    let relative = objective_gap_to_clarabel(&problem, &solution.torque);
+                    worst = worst.max(relative);
+                    assert!(relative <= 1e-6, "sequence {sequence}: rel {relative:e}");
+                }
+                for i in 0..WHEELS {
+                    problem.upper[i] *= 1.0 + rng.uniform(-rate, rate);
+                    problem.lower[i] = -problem.upper[i];
+                    problem.cost[i] *= 1.0 + rng.uniform(-10.0 * rate, 10.0 * rate);
+                }
+                for j in 0..2 {
+                    problem.demand[j] += rng.uniform(-5e4 * rate, 5e4 * rate);
+                }
+            }
+        }
+        worst
     }
 }
 
-/// Warm-started sequences of slowly drifting straight-ahead problems, as a controller on a
-/// straight road sees them. There the range-space step must keep its accuracy with nearly
-/// parallel columns and a tiny Γ, or the bound multipliers take the wrong sign and the solver
-/// cycles between two active sets until its iteration limit (the step in Cramer's form did
-/// that on 755 of these 100,000 problems).
+/// Drifting straight-ahead problems with costs down to 1e-6. There the range-space step must
+/// keep its accuracy with nearly parallel columns and a tiny Γ, or the bound multipliers take
+/// the wrong sign and the solver cycles between two active sets until its iteration limit
+/// (the step in Cramer's form did that on 755 of these 100,000 problems).
 #[test]
 fn drifting_straight_ahead_problems_converge_and_match_clarabel() {
-    let mut rng = Rng(42);
-    let mut worst = 0.0_f64;
-    for sequence in 0..2000 {
-        let mut problem = straight_ahead_problem(&mut rng);
-        let mut state = ActiveSetState::new();
-        for step in 0..50 {
-            let solution = solve_active_set(&problem, &mut state, 20);
-            assert!(
-                solution.converged && within_bounds(&problem, &solution.torque),
-                "sequence {sequence} step {step}: {solution:?}\n{problem:?}"
-            );
-            if step % 25 == 24 && sequence % 4 == 0 {
-                let relative = objective_gap_to_clarabel(&problem, &solution.torque);
-                worst = worst.max(relative);
-                assert!(relative <= 1e-6, "sequence {sequence}: rel {relative:e}");
-            }
-            for i in 0..WHEELS {
-                problem.upper[i] *= 1.0 + rng.uniform(-1e-4, 1e-4);
-                problem.lower[i] = -problem.upper[i];
-                problem.cost[i] *= 1.0 + rng.uniform(-1e-3, 1e-3);
-            }
-            problem.demand[0] += rng.uniform(-5.0, 5.0);
-            problem.demand[1] += rng.uniform(-5.0, 5.0);
-        }
-    }
-    eprintln!("worst relative objective difference: {worst:e}");
+    let family = StraightAhead {
+        steer: 1e-3,
+        min_cost: 1e-6,
+        min_limit: 50.0,
+        demand: [6000.0, 400.0],
+        demand_weight: [0.1, 10.0],
+        xi: [1e-3, 1.0],
+    };
+    let worst = family.drift(42, 2000, 50, 1e-4, |sequence, step, _| {
+        step % 25 == 24 && sequence % 4 == 0
+    });
+    eprintln!("largest relative objective above clarabel's: {worst:e}");
+}
+
+/// Straight ahead exactly (δ = 0: each side's front and rear columns of B equal) with costs
+/// down to 1e-8, where `‖Ĉ‖²` passes 1e18 and no step in `f64` can tell the sign of a
+/// multiplier that is zero: a bound released and blocked again without moving is pinned, so
+/// the solver converges rather than cycling (it cycled on 0.04-0.09 % of these problems before
+/// the pin), and its objective is still clarabel's.
+#[test]
+fn equal_columns_with_tiny_costs_do_not_cycle() {
+    let family = StraightAhead {
+        steer: 0.0,
+        min_cost: 1e-8,
+        min_limit: 1.0,
+        demand: [8000.0, 4000.0],
+        demand_weight: [0.01, 100.0],
+        xi: [1e-5, 10.0],
+    };
+    let worst = family.drift(3, 1000, 25, 1e-3, |sequence, _, solution| {
+        solution.iterations >= 4 && sequence % 4 == 0
+    });
+    eprintln!("largest relative objective above clarabel's: {worst:e}");
 }
 
 /// One step of `split-mu-braking` (adaptive, 0.3 g braking on μ 0.2 | 0.75) whose warm start

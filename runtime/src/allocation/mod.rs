@@ -521,6 +521,11 @@ pub fn try_solve_active_set(
     let (mut u, mut active) = feasible_start(problem, state);
     let mut iterations = 0;
     let mut converged = false;
+    // A bound released and then blocked again before its torque moved at all had a multiplier
+    // that is zero to working precision, negative only by rounding: it is pinned for the rest
+    // of this solve, so the solver cannot cycle between the two active sets.
+    let mut released = WHEELS;
+    let mut pinned = [false; WHEELS];
     while iterations < max_iterations {
         iterations += 1;
         let free = [
@@ -554,7 +559,7 @@ pub fn try_solve_active_set(
                     Active::Lower => -1.0,
                     Active::Upper => 1.0,
                 };
-                if lower[i] == upper[i] {
+                if lower[i] == upper[i] || pinned[i] {
                     continue;
                 }
                 let demand_part = [
@@ -576,6 +581,7 @@ pub fn try_solve_active_set(
                 break;
             }
             active[release] = Active::Free;
+            released = release;
         } else {
             // Walk from u towards the free minimiser, to the first bound the step crosses.
             let mut fraction = 1.0;
@@ -612,7 +618,11 @@ pub fn try_solve_active_set(
                     upper[blocking]
                 };
                 active[blocking] = blocking_bound;
+                if blocking == released && fraction == 0.0 {
+                    pinned[blocking] = true;
+                }
             }
+            released = WHEELS;
         }
     }
     state.torque = u;
