@@ -24,11 +24,13 @@ pub struct BicycleParams {
 
 impl BicycleParams {
     /// Wheelbase l = a + b (m).
+    #[inline]
     pub fn wheelbase(&self) -> f64 {
         self.cg_to_front + self.cg_to_rear
     }
 
     /// Stability factor A (s²/m²), eq 4 with positive stiffnesses; positive means understeer.
+    #[inline]
     pub fn stability_factor(&self) -> f64 {
         let l = self.wheelbase();
         let (kf, kr) = (
@@ -40,6 +42,7 @@ impl BicycleParams {
 
     /// Unlimited steady-state yaw rate γ' and sideslip β' for speed `vx` and steer `delta_f`
     /// (eq 4).
+    #[inline]
     pub fn steady_state(&self, vx: f64, delta_f: f64) -> (f64, f64) {
         let l = self.wheelbase();
         let b = self.cg_to_rear;
@@ -67,6 +70,7 @@ impl From<&yawc_dsl::ir::Vehicle> for BicycleParams {
 }
 
 /// `sgn` as eq 6 uses it: −1, 0 or 1 (0 at 0 and for NaN, unlike `f64::signum`).
+#[inline]
 pub fn sgn(x: f64) -> f64 {
     if x > 0.0 {
         1.0
@@ -79,6 +83,7 @@ pub fn sgn(x: f64) -> f64 {
 
 /// Eq 6: `min(|value|, limit) · sgn(delta_f)`. A NaN limit is treated as no limit is not: it
 /// yields NaN, so that the caller's non-finite check catches it; an infinite limit means none.
+#[inline]
 pub fn limited(value: f64, limit: f64, delta_f: f64) -> f64 {
     let magnitude = libm::fabs(value);
     let bounded = if limit < magnitude { limit } else { magnitude };
@@ -111,6 +116,12 @@ const PAPER_G: f64 = 9.81;
 
 /// Stage 2 (eqs 4–6): the desired yaw rate and sideslip `(γ_des, β_des)` for speed `vx` and
 /// steer `delta_f`, each limited by [`limited`]; pass `f64::INFINITY` for a missing limit.
+///
+/// `#[inline]`, with the functions it calls: in a generated controller `params` is a `const`,
+/// so A, l, `m a` and `l b K_r` fold to constants (the same operations in the same order, so
+/// the same bits), and the generated step was 1.03-1.04× faster for it (alternating windows in
+/// one process, three runs).
+#[inline]
 pub fn desired(
     params: &BicycleParams,
     vx: f64,
