@@ -23,21 +23,26 @@ fn scratch() -> tempfile::TempDir {
     tempfile::tempdir().expect("scratch dir")
 }
 
-#[test]
-fn one_strategy_report_has_every_scenario_and_its_plots() {
-    let scratch = scratch();
-    let out = scratch.path().join("report");
-    let run = yawc(&[
-        "report",
-        &strategy("speed-only.yaw"),
-        "--out",
-        &out.display().to_string(),
-    ]);
+/// `yawc report` of these files of `strategies/` into `out`, which must succeed.
+fn successful_report(files: &[&str], out: &Path) -> Output {
+    let mut args = vec!["report".to_string()];
+    args.extend(files.iter().map(|f| strategy(f)));
+    args.extend(["--out".to_string(), out.display().to_string()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let run = yawc(&args);
     assert!(
         run.status.success(),
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
+    run
+}
+
+#[test]
+fn one_strategy_report_has_every_scenario_and_its_plots() {
+    let scratch = scratch();
+    let out = scratch.path().join("report");
+    let run = successful_report(&["speed-only.yaw"], &out);
     let stdout = String::from_utf8_lossy(&run.stdout);
     // 4 scenarios, each with both preview drivers.
     assert!(stdout.contains("report.md (8 runs"), "{stdout}");
@@ -187,4 +192,23 @@ fn an_unknown_report_engine_is_refused() {
         stderr.contains("unknown engine `jit`; valid engines: generated, interp"),
         "{stderr}"
     );
+}
+
+#[test]
+fn a_strategy_given_twice_gets_a_row_of_its_own() {
+    let scratch = scratch();
+    let out = scratch.path().join("report");
+    successful_report(&["speed-only.yaw", "speed-only.yaw"], &out);
+    let report = std::fs::read_to_string(out.join("report.md")).expect("report.md written");
+    for row in ["| speed_only |", "| speed_only-2 |"] {
+        assert_eq!(
+            report.lines().filter(|line| line.starts_with(row)).count(),
+            4,
+            "one `{row}` row per scenario table:\n{report}"
+        );
+    }
+    // Without ordinary and adaptive no expected ordering applies, and the driver table says so
+    // rather than counting "0 of 0".
+    assert!(report.contains("| none apply |"), "{report}");
+    assert!(!report.contains("0 of 0"), "{report}");
 }

@@ -1093,7 +1093,10 @@ fn held_cell(checks: &[Check]) -> String {
         .filter(|c| !c.holds)
         .map(Check::short)
         .collect();
-    if failing.is_empty() {
+    if checks.is_empty() {
+        // A report without both ordinary and adaptive has no ordering to count.
+        "none apply".to_string()
+    } else if failing.is_empty() {
         format!("{held} of {}", checks.len())
     } else {
         // Escaped: a bare `|` would end the Markdown table cell.

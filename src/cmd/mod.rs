@@ -33,3 +33,16 @@ pub fn check_out_dir(out: &Path) -> Result<(), String> {
         ))
     }
 }
+
+/// `base`, or `base-2`, `base-3`, … : the first that `taken` does not already hold. Strategies
+/// given twice (or two files naming the same strategy) get columns, rows and file names of
+/// their own this way in `yawc sim` and `yawc report`.
+pub fn unique_name(base: &str, taken: impl Fn(&str) -> bool) -> String {
+    let mut name = base.to_string();
+    let mut n = 1;
+    while taken(&name) {
+        n += 1;
+        name = format!("{base}-{n}");
+    }
+    name
+}

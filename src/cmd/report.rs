@@ -98,8 +98,16 @@ pub fn run(args: Args) -> ExitCode {
             .filter_map(|p| entry(p, generated).map_err(|_| failed = true).ok())
             .collect()
     };
-    let strategies = load_all(&files);
+    let mut strategies = load_all(&files);
     let ablations = load_all(&ablation_files);
+    // A strategy given twice gets a row of its own, as in `yawc sim`.
+    for k in 1..strategies.len() {
+        let (earlier, rest) = strategies.split_at_mut(k);
+        let label = super::unique_name(&rest[0].label, |name| {
+            earlier.iter().any(|e| e.label == name)
+        });
+        rest[0].label = label;
+    }
     if failed {
         return ExitCode::from(1);
     }

@@ -202,12 +202,9 @@ fn compile_all(files: &[PathBuf]) -> Result<Vec<Entry>, String> {
         let source = text.as_str();
         match load::compile(file, source) {
             Ok(strategy) => {
-                let mut name = strategy.name.clone();
-                let mut n = 1;
-                while entries.iter().any(|e: &Entry| e.name == name) {
-                    n += 1;
-                    name = format!("{}-{n}", strategy.name);
-                }
+                let name = super::unique_name(&strategy.name, |name| {
+                    entries.iter().any(|e: &Entry| e.name == name)
+                });
                 entries.push(Entry {
                     file: file.clone(),
                     name,
