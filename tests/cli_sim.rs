@@ -207,6 +207,34 @@ fn errors_exit_1_with_a_message() {
         "{}",
         text(&open_loop.stderr)
     );
+    // One μ on the dry lane change: a low μ is said to have no effect, and it runs; on the
+    // joint road a low μ above the high one is refused.
+    let one_mu = yawc(&["--scenario", "dlc-dry", "--mu-low", "0.3"], files);
+    assert_eq!(one_mu.status.code(), Some(0));
+    assert!(
+        text(&one_mu.stderr).contains(
+            "warning: --mu-low has no effect on `dlc-dry`: its road has one μ, which --mu-high sets"
+        ),
+        "{}",
+        text(&one_mu.stderr)
+    );
+    let swapped = yawc(
+        &[
+            "--scenario",
+            "dlc-joint",
+            "--mu-low",
+            "0.8",
+            "--mu-high",
+            "0.3",
+        ],
+        files,
+    );
+    assert_eq!(swapped.status.code(), Some(1));
+    assert!(
+        text(&swapped.stderr).contains("error: mu-low 0.8 is above mu-high 0.3"),
+        "{}",
+        text(&swapped.stderr)
+    );
 
     let scratch = tempfile::tempdir().expect("scratch dir");
     let dir = scratch.path();

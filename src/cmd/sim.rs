@@ -131,6 +131,12 @@ fn execute(args: &Args) -> Result<(), String> {
             args.scenario
         );
     }
+    if args.mu_low.is_some() && matches!(scenario.road, sim::Road::Uniform { .. }) {
+        eprintln!(
+            "warning: --mu-low has no effect on `{}`: its road has one μ, which --mu-high sets",
+            args.scenario
+        );
+    }
     if let Some(dir) = &args.out {
         super::check_out_dir(dir)?;
     }

@@ -101,6 +101,17 @@ pub enum ScenarioError {
         /// The accepted range.
         expected: &'static str,
     },
+    /// A road with two adhesion levels was given a low μ above its high one.
+    #[error(
+        "mu-low {low} is above mu-high {high}: the low-μ part of the road would be the \
+         grippier one (give --mu-high as well, or swap the two)"
+    )]
+    LowAboveHigh {
+        /// The low μ given (or its default).
+        low: f64,
+        /// The high μ given (or its default).
+        high: f64,
+    },
 }
 
 fn valid_names() -> String {
@@ -364,6 +375,13 @@ pub fn scenario(name: &str, overrides: &Overrides) -> Result<Scenario, ScenarioE
         },
         _ => unreachable_scenario(spec.name)?,
     };
+    let two_levels = matches!(scenario.road, Road::Split { .. } | Road::Joint { .. });
+    if two_levels && mu_low > mu_high {
+        return Err(ScenarioError::LowAboveHigh {
+            low: mu_low,
+            high: mu_high,
+        });
+    }
     Ok(scenario)
 }
 
@@ -424,6 +442,21 @@ mod tests {
             scenario("dlc-joint", &bad),
             Err(ScenarioError::InvalidOverride { what: "mu-low", .. })
         ));
+        // A low μ above the (default 0.75) high one is refused where the road has both, and
+        // ignored where it has one.
+        let swapped = Overrides {
+            mu_low: Some(0.9),
+            ..Overrides::default()
+        };
+        for name in ["dlc-mu-split", "dlc-joint", "split-mu-braking"] {
+            let error = scenario(name, &swapped).unwrap_err();
+            assert_eq!(
+                error.to_string(),
+                "mu-low 0.9 is above mu-high 0.75: the low-μ part of the road would be the \
+                 grippier one (give --mu-high as well, or swap the two)"
+            );
+        }
+        assert!(scenario("dlc-dry", &swapped).is_ok());
     }
 
     #[test]
