@@ -110,7 +110,7 @@ fn every_fuzzy_system_matches_the_interpreter_and_the_generated_code_bit_for_bit
 }
 
 #[test]
-fn header_order_does_not_matter_and_blank_lines_are_skipped() {
+fn header_order_blank_lines_byte_order_mark_and_crlf_do_not_matter() {
     let path = strategy_path("adaptive.yaw");
     let source = std::fs::read_to_string(&path).unwrap();
     let strategy = yawc_dsl::compile(&source).unwrap();
@@ -126,8 +126,16 @@ fn header_order_does_not_matter_and_blank_lines_are_skipped() {
         &system.name,
         &format!("{b}, {a}\n0.5,0.01\n0.3,-0.02\n"),
     );
+    // A spreadsheet's export: byte-order mark and CRLF line ends.
+    let exported = eval(
+        &path,
+        &system.name,
+        &format!("\u{feff}{a},{b}\r\n0.01,0.5\r\n-0.02,0.3\r\n"),
+    );
     assert!(forward.status.success() && backward.status.success());
+    assert!(exported.status.success(), "{}", text(&exported.stderr));
     assert_eq!(forward.stdout, backward.stdout);
+    assert_eq!(forward.stdout, exported.stdout);
     assert_eq!(text(&forward.stdout).lines().count(), 3);
 }
 
@@ -164,6 +172,15 @@ fn bad_input_gives_a_located_error_and_exit_1() {
             "line 2, column 1: `NaN` is not a finite number".to_string(),
         ),
         (String::new(), "stdin is empty".to_string()),
+        // Control characters (a binary file on stdin) are shown escaped.
+        (
+            "\u{0}\u{1}\n".to_string(),
+            "line 1, column 1: `\\0\\u{1}` is not an input".to_string(),
+        ),
+        (
+            format!("{a},{b}\n\u{7},1\n"),
+            "line 2, column 1: `\\u{7}` is not a finite number".to_string(),
+        ),
         (
             "0.01,0.5\n".to_string(),
             format!(

@@ -63,7 +63,8 @@ fn execute(args: &Args, input: impl BufRead, mut output: impl Write) -> Result<(
     for (n, line) in input.lines().enumerate() {
         let line_number = n + 1;
         let line = line.map_err(|e| format!("stdin line {line_number}: {e}"))?;
-        let line = line.trim();
+        // A spreadsheet's CSV export may open with a byte-order mark.
+        let line = line.trim_start_matches('\u{feff}').trim();
         if line.is_empty() {
             continue;
         }
@@ -87,7 +88,8 @@ fn execute(args: &Args, input: impl BufRead, mut output: impl Write) -> Result<(
                     let Some(value) = parsed else {
                         let column = column + 1;
                         return Err(format!(
-                            "stdin line {line_number}, column {column}: `{text}` is not a finite number"
+                            "stdin line {line_number}, column {column}: `{}` is not a finite number",
+                            shown(text)
                         ));
                     };
                     values[k] = value;
@@ -109,6 +111,16 @@ fn execute(args: &Args, input: impl BufRead, mut output: impl Write) -> Result<(
     output.flush().map_err(write_error)
 }
 
+/// A cell as an error message quotes it: control characters (a binary file on stdin) escaped,
+/// so that the message shows what was read.
+fn shown(cell: &str) -> String {
+    if cell.chars().any(char::is_control) {
+        cell.escape_debug().to_string()
+    } else {
+        cell.to_string()
+    }
+}
+
 /// Maps the header's columns onto the system's inputs.
 fn header(
     cells: &[&str],
@@ -117,8 +129,9 @@ fn header(
     line_number: usize,
 ) -> Result<Vec<usize>, String> {
     let mut column_of = vec![usize::MAX; inputs.len()];
-    for (column, name) in cells.iter().enumerate() {
-        let Some(k) = inputs.iter().position(|i| i == name) else {
+    for (column, &name) in cells.iter().enumerate() {
+        let Some(k) = inputs.iter().position(|i| *i == name) else {
+            let name = shown(name);
             if name.parse::<f64>().is_ok() {
                 return Err(format!(
                     "stdin line {line_number}, column {}: `{name}` is a number, but the first \
