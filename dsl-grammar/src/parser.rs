@@ -58,9 +58,16 @@ impl Compact {
     fn new(source: &str) -> Compact {
         let b = source.as_bytes();
         let mut text = String::with_capacity(source.len());
-        let mut pieces = vec![(0, 0)];
-        let mut i = 0;
-        let mut verbatim_from = 0;
+        // A leading byte-order mark (some editors on Windows write one) is not part of the
+        // text: pest starts after it, and spans still count it.
+        let start = if source.starts_with('\u{feff}') {
+            '\u{feff}'.len_utf8()
+        } else {
+            0
+        };
+        let mut pieces = vec![(0, start)];
+        let mut i = start;
+        let mut verbatim_from = start;
         while i < b.len() {
             match b[i] {
                 b' ' | b'\t' | b'\r' | b'\n' | b'#' => {
@@ -1279,6 +1286,27 @@ mod tests {
         assert_eq!(tree("-W(mu)[1] + fz.fl"), "((-W(mu)[1]) + fz.fl)");
         assert_eq!(tree("(a + b) * min(c, -d)"), "([(a + b)] * min(c, (-d)))");
         assert_eq!(tree("2 m^2 * x"), "(2 * x)");
+    }
+
+    #[test]
+    fn a_leading_byte_order_mark_is_skipped_and_spans_still_count_it() {
+        let plain = "strategy x \"\" let a = 1 + b";
+        let marked = format!("\u{feff}{plain}");
+        assert_eq!(
+            crate::format(&marked).unwrap(),
+            crate::format(plain).unwrap()
+        );
+        let f = parse(&marked).unwrap();
+        let Item::Let(l) = &f.items[0] else { panic!() };
+        assert_eq!(&marked[l.name.span.start..l.name.span.end], "a");
+        let broken = "strategy x \"\" let a = 1 + )";
+        let at = |source: &str| parse(source).unwrap_err().as_slice()[0].span.clone();
+        let shifted = at(broken);
+        let bom = '\u{feff}'.len_utf8();
+        assert_eq!(
+            at(&format!("\u{feff}{broken}")),
+            shifted.start + bom..shifted.end + bom
+        );
     }
 
     #[test]
