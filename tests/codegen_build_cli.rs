@@ -171,6 +171,20 @@ fn bad_input_gets_diagnostics_and_exit_code_one() {
     assert_eq!(code, 1);
     assert!(stderr.contains("missing.yaw"), "{stderr}");
 
+    // A strategy that checks but needs std (the clarabel solver) gets a located diagnostic.
+    let clarabel = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/ok/clarabel.yaw");
+    let (code, stdout, stderr) = yawc_build(&clarabel, &out, &[]);
+    assert_eq!(code, 1, "{stdout}");
+    for expected in [
+        "error: the clarabel solver cannot run in a generated controller",
+        "clarabel.yaw:28:5",
+        "solver clarabel power_limit 80 kW",
+        "help: generated no_std controllers use `solver active_set`",
+    ] {
+        assert!(stderr.contains(expected), "{expected}: {stderr}");
+    }
+    assert!(!out.exists(), "nothing is written for it either");
+
     // An --out under a file is refused with the path that is in the way.
     let under_file = bad.join("crate");
     let (code, stdout, stderr) = yawc_build(&adaptive(), &under_file, &[]);

@@ -40,10 +40,58 @@ pub fn check_file(path: &Path) -> Result<(yawc_dsl::ir::Strategy, yawc_dsl::Chec
         path: path.to_path_buf(),
         rendered: d.render(&file_name, &String::from_utf8_lossy(&bytes)),
     })?;
-    yawc_dsl::check(source).map_err(|d| Error::Diagnostics {
+    let (strategy, checked) = yawc_dsl::check(source).map_err(|d| Error::Diagnostics {
         path: path.to_path_buf(),
         rendered: d.render(&file_name, source),
-    })
+    })?;
+    if let Some(diagnostic) = needs_std(&strategy, source) {
+        return Err(Error::Diagnostics {
+            path: path.to_path_buf(),
+            rendered: yawc_dsl::Diagnostics::single(diagnostic).render(&file_name, source),
+        });
+    }
+    Ok((strategy, checked))
+}
+
+/// A located diagnostic for what a checked strategy uses that a `no_std` controller cannot
+/// have: the clarabel solver (the generator's [`Error::Unsupported`], with the place in the
+/// text). `None` when the strategy can be generated.
+fn needs_std(strategy: &yawc_dsl::ir::Strategy, source: &str) -> Option<yawc_dsl::Diagnostic> {
+    use yawc_dsl::ast::{AllocItemKind, AllocateKind, Item};
+    use yawc_dsl::ir::{Allocation, Solver};
+    let Allocation::Optimal(optimal) = &strategy.allocation else {
+        return None;
+    };
+    if !matches!(optimal.solver, Solver::Clarabel { .. }) {
+        return None;
+    }
+    // The text checked, so it parses; the span falls back to the file's start if not found.
+    let span = yawc_dsl::parse(source)
+        .ok()
+        .and_then(|file| {
+            file.items.iter().find_map(|item| match item {
+                Item::Allocate(allocate) => match &allocate.kind {
+                    AllocateKind::Optimal { items, .. } => items
+                        .iter()
+                        .find(|i| matches!(i.kind, AllocItemKind::Clarabel { .. }))
+                        .map(|i| i.span.start..i.span.end),
+                    AllocateKind::Equal => None,
+                },
+                _ => None,
+            })
+        })
+        .unwrap_or(0..0);
+    Some(
+        yawc_dsl::Diagnostic::new(
+            span,
+            "the clarabel solver cannot run in a generated controller",
+        )
+        .with_label("needs std and a heap")
+        .with_hint(
+            "generated no_std controllers use `solver active_set` (the same QP); `yawc sim` \
+                 runs this strategy as written in the interpreter",
+        ),
+    )
 }
 
 /// Compiles every strategy file in `paths` (in the order given) into `out_dir`.

@@ -248,8 +248,11 @@
 //!
 //! # What is not supported
 //!
-//! The `clarabel` allocator needs `std` and heap allocation; a strategy using it gets
-//! [`Error::Unsupported`] (use `active_set` for generated controllers).
+//! The `clarabel` allocator needs `std` and heap allocation (use `active_set` for generated
+//! controllers). [`check_file`], and so [`compile_strategies`] and `yawc build`, refuse a
+//! strategy using it with a located diagnostic ([`Error::Diagnostics`], pointing at its
+//! `solver clarabel` line); the generators given an already checked strategy return
+//! [`Error::Unsupported`].
 
 mod allocator;
 mod compile;
