@@ -1,4 +1,4 @@
-//! Active set vs clarabel on seeded random allocation problems, bounds, warm start, W_v priority.
+//! Active set vs clarabel and the KKT conditions on seeded random allocation problems, bounds, warm start, W_v priority.
 
 use yawc_runtime::allocation::clarabel::{self, PowerLimit};
 use yawc_runtime::allocation::{
@@ -220,21 +220,34 @@ impl StraightAhead {
     }
 }
 
+/// Straight ahead (|δ_f| ≤ 1 mrad): costs down to 1e-6, yaw-moment demands a straight road
+/// asks for.
+const NEARLY_EQUAL_COLUMNS: StraightAhead = StraightAhead {
+    steer: 1e-3,
+    min_cost: 1e-6,
+    min_limit: 50.0,
+    demand: [6000.0, 400.0],
+    demand_weight: [0.1, 10.0],
+    xi: [1e-3, 1.0],
+};
+
+/// Straight ahead exactly (δ_f = 0), costs down to 1e-8 and wide ranges of the rest.
+const EQUAL_COLUMNS: StraightAhead = StraightAhead {
+    steer: 0.0,
+    min_cost: 1e-8,
+    min_limit: 1.0,
+    demand: [8000.0, 4000.0],
+    demand_weight: [0.01, 100.0],
+    xi: [1e-5, 10.0],
+};
+
 /// Drifting straight-ahead problems with costs down to 1e-6. There the range-space step must
 /// keep its accuracy with nearly parallel columns and a tiny Γ, or the bound multipliers take
 /// the wrong sign and the solver cycles between two active sets until its iteration limit
 /// (the step in Cramer's form did that on 755 of these 100,000 problems).
 #[test]
 fn drifting_straight_ahead_problems_converge_and_match_clarabel() {
-    let family = StraightAhead {
-        steer: 1e-3,
-        min_cost: 1e-6,
-        min_limit: 50.0,
-        demand: [6000.0, 400.0],
-        demand_weight: [0.1, 10.0],
-        xi: [1e-3, 1.0],
-    };
-    let worst = family.drift(42, 2000, 50, 1e-4, |sequence, step, _| {
+    let worst = NEARLY_EQUAL_COLUMNS.drift(42, 2000, 50, 1e-4, |sequence, step, _| {
         step % 25 == 24 && sequence % 4 == 0
     });
     eprintln!("largest relative objective above clarabel's: {worst:e}");
@@ -247,18 +260,77 @@ fn drifting_straight_ahead_problems_converge_and_match_clarabel() {
 /// the pin), and its objective is still clarabel's.
 #[test]
 fn equal_columns_with_tiny_costs_do_not_cycle() {
-    let family = StraightAhead {
-        steer: 0.0,
-        min_cost: 1e-8,
-        min_limit: 1.0,
-        demand: [8000.0, 4000.0],
-        demand_weight: [0.01, 100.0],
-        xi: [1e-5, 10.0],
-    };
-    let worst = family.drift(3, 1000, 25, 1e-3, |sequence, _, solution| {
+    let worst = EQUAL_COLUMNS.drift(3, 1000, 25, 1e-3, |sequence, _, solution| {
         solution.iterations >= 4 && sequence % 4 == 0
     });
     eprintln!("largest relative objective above clarabel's: {worst:e}");
+}
+
+/// The largest violation of the KKT conditions at `u`, each relative to the size of the terms
+/// its gradient is computed from (so that 1e-16 is rounding): with `g = ξ Bᵀ W_v² (v − B u) − Γ² u`
+/// (minus half the objective's gradient), a free torque needs `g_i = 0`, one at its lower bound
+/// `g_i ≤ 0`, one at its upper bound `g_i ≥ 0`. No second solver is involved.
+fn kkt_violation(problem: &Problem, u: &[f64; WHEELS]) -> f64 {
+    let delivered = problem.delivered(u);
+    let mut size = [0.0; 2];
+    for (j, size) in size.iter_mut().enumerate() {
+        *size = problem.demand[j].abs();
+        for (b, u) in problem.effectiveness[j].iter().zip(u) {
+            *size += (b * u).abs();
+        }
+    }
+    let mut worst = 0.0_f64;
+    for (i, &torque) in u.iter().enumerate() {
+        if problem.lower[i] == problem.upper[i] {
+            continue;
+        }
+        let (mut gradient, mut scale) = (0.0, 0.0);
+        for j in 0..2 {
+            let weight = problem.xi
+                * problem.demand_weight[j]
+                * problem.demand_weight[j]
+                * problem.effectiveness[j][i];
+            gradient += weight * (problem.demand[j] - delivered[j]);
+            scale += weight.abs() * size[j];
+        }
+        let cost = problem.cost[i] * problem.cost[i] * torque;
+        gradient -= cost;
+        scale += cost.abs() + f64::MIN_POSITIVE;
+        let violation = if torque <= problem.lower[i] {
+            gradient.max(0.0)
+        } else if torque >= problem.upper[i] {
+            (-gradient).max(0.0)
+        } else {
+            gradient.abs()
+        };
+        worst = worst.max(violation / scale);
+    }
+    worst
+}
+
+/// Every solution is a KKT point to rounding, cold-started on the random problems and on both
+/// straight-ahead families: the worst relative violation was 1.3e-13 (the step in Cramer's
+/// form left violations of 4e-6 of the same scale).
+#[test]
+fn solutions_are_kkt_points_to_rounding() {
+    let mut rng = Rng(17);
+    let families = [NEARLY_EQUAL_COLUMNS, EQUAL_COLUMNS];
+    let mut worst = 0.0_f64;
+    for n in 0..15_000 {
+        let problem = match n % 3 {
+            0 => random_problem(&mut rng),
+            k => families[k - 1].problem(&mut rng),
+        };
+        let solution = solve_active_set(&problem, &mut ActiveSetState::new(), 20);
+        assert!(solution.converged, "problem {n}: {problem:?}");
+        let violation = kkt_violation(&problem, &solution.torque);
+        worst = worst.max(violation);
+        assert!(
+            violation <= 1e-10,
+            "problem {n}: KKT violated by {violation:e}\n{problem:?}\n{solution:?}"
+        );
+    }
+    eprintln!("worst relative KKT violation: {worst:e}");
 }
 
 /// One step of `split-mu-braking` (adaptive, 0.3 g braking on μ 0.2 | 0.75) whose warm start
