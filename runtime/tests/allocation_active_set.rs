@@ -70,17 +70,13 @@ fn within_bounds(problem: &Problem, u: &[f64; WHEELS]) -> bool {
 
 /// How much larger the objective at `torque` is than at clarabel's solution of the same
 /// problem (which must be within bounds), relative to clarabel's: negative when the active set
-/// found the lower one. The problem is printed when it is above 1e-6 in size.
+/// found the lower one.
 fn objective_gap_to_clarabel(problem: &Problem, torque: &[f64; WHEELS]) -> f64 {
     let reference =
         clarabel::solve(problem, None).unwrap_or_else(|e| panic!("clarabel {e}: {problem:?}"));
     assert!(within_bounds(problem, &reference));
     let (j_as, j_cl) = (problem.objective(torque), problem.objective(&reference));
-    let relative = (j_as - j_cl) / j_cl.abs().max(1e-12);
-    if relative.abs() > 1e-6 {
-        eprintln!("active set {j_as} vs clarabel {j_cl}\n{problem:?}");
-    }
-    relative
+    (j_as - j_cl) / j_cl.abs().max(1e-12)
 }
 
 #[test]
@@ -108,7 +104,10 @@ fn active_set_matches_clarabel_on_ten_thousand_problems() {
         );
         let relative = objective_gap_to_clarabel(&problem, &solution.torque).abs();
         worst = worst.max(relative);
-        assert!(relative <= 1e-6, "problem {n}: rel {relative:e}");
+        assert!(
+            relative <= 1e-6,
+            "problem {n}: rel {relative:e}\n{problem:?}"
+        );
     }
     eprintln!("worst relative objective difference: {worst:e}");
 }
@@ -204,7 +203,10 @@ impl StraightAhead {
                     // can be the lower of the two by several per cent.
                     let relative = objective_gap_to_clarabel(&problem, &solution.torque);
                     worst = worst.max(relative);
-                    assert!(relative <= 1e-6, "sequence {sequence}: rel {relative:e}");
+                    assert!(
+                        relative <= 1e-6,
+                        "sequence {sequence}: rel {relative:e}\n{problem:?}"
+                    );
                 }
                 for i in 0..WHEELS {
                     problem.upper[i] *= 1.0 + rng.uniform(-rate, rate);
@@ -384,15 +386,8 @@ fn split_mu_braking_step_that_cycled_converges_at_once() {
     for i in 0..WHEELS {
         assert!((solution.torque[i] - cold.torque[i]).abs() <= 1e-9 * (1.0 + cold.torque[i].abs()));
     }
-    let reference = clarabel::solve(&problem, None).expect("clarabel solves it");
-    let (j_as, j_cl) = (
-        problem.objective(&solution.torque),
-        problem.objective(&reference),
-    );
-    assert!(
-        (j_as - j_cl).abs() <= 1e-6 * j_cl,
-        "active set {j_as} vs clarabel {j_cl}"
-    );
+    let relative = objective_gap_to_clarabel(&problem, &solution.torque);
+    assert!(relative.abs() <= 1e-6, "rel {relative:e}");
 }
 
 #[test]

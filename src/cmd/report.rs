@@ -102,11 +102,10 @@ pub fn run(args: Args) -> ExitCode {
     let ablations = load_all(&ablation_files);
     // A strategy given twice gets a row of its own, as in `yawc sim`.
     for k in 1..strategies.len() {
-        let (earlier, rest) = strategies.split_at_mut(k);
-        let label = super::unique_name(&rest[0].label, |name| {
-            earlier.iter().any(|e| e.label == name)
+        let label = super::unique_name(&strategies[k].label, |name| {
+            strategies[..k].iter().any(|e| e.label == name)
         });
-        rest[0].label = label;
+        strategies[k].label = label;
     }
     if failed {
         return ExitCode::from(1);
