@@ -181,7 +181,10 @@
 //! against 15.9× the run before. Nor did eight lanes in place of four (blocks of eight samples,
 //! four accumulators per sum, a semantic change both engines would share): on a later day, on
 //! an AMD EPYC host of the same model, the four fuzzy systems took 0.48 against 0.37 µs and the
-//! step was 14.8× paired against 16.3× the run before.
+//! step was 14.8× paired against 16.3× the run before. Nor did a branch that skips a slot whose
+//! strength is zero (0.91–0.92×, alternating windows as above), or the shaping's operands
+//! swapped so that the loaded membership is the register each `minpd` and `maxpd` overwrites
+//! (1.02×, within the host's drift; the same bits, since only a ±0 could differ).
 //!
 //! Nor does giving up the bits help. The midpoint sum over a uniform partition has a closed
 //! form: between two neighbouring peaks the aggregated set of strengths `a` and `b` is
