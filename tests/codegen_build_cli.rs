@@ -169,7 +169,13 @@ fn bad_input_gets_diagnostics_and_exit_code_one() {
     );
     let (code, _, stderr) = yawc_build(&dir.join("missing.yaw"), &out, &[]);
     assert_eq!(code, 1);
-    assert!(stderr.contains("missing.yaw"), "{stderr}");
+    assert!(
+        stderr.contains(&format!(
+            "cannot read {}",
+            dir.join("missing.yaw").display()
+        )),
+        "{stderr}"
+    );
 
     // A strategy that checks but needs std (the clarabel solver) gets a located diagnostic.
     let clarabel = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/ok/clarabel.yaw");

@@ -31,7 +31,7 @@ pub struct CompiledStrategy {
 
 /// Reads and checks one strategy file; diagnostics are rendered as the CLI renders them.
 pub fn check_file(path: &Path) -> Result<(yawc_dsl::ir::Strategy, yawc_dsl::Checked), Error> {
-    let bytes = fs::read(path).map_err(|source| Error::Io {
+    let bytes = fs::read(path).map_err(|source| Error::Read {
         path: path.to_path_buf(),
         source,
     })?;

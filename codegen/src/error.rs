@@ -8,9 +8,23 @@ pub enum Error {
     /// The strategy text did not check; `rendered` holds the diagnostics as the CLI prints them.
     #[error("{path}: the strategy does not check\n{rendered}")]
     Diagnostics { path: PathBuf, rendered: String },
-    /// Reading or writing a file failed.
-    #[error("{path}: {source}")]
-    Io {
+    /// A strategy file, or a generated file already on disk, could not be read.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// A generated file could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// The directory a generated file goes in could not be created.
+    #[error("cannot create directory {path}: {source}")]
+    CreateDir {
         path: PathBuf,
         #[source]
         source: std::io::Error,
