@@ -186,6 +186,16 @@
 //! swapped so that the loaded membership is the register each `minpd` and `maxpd` overwrites
 //! (1.02×, within the host's drift; the same bits, since only a ±0 could differ).
 //!
+//! The centroid tables are laid out as C's and aligned to 16 bytes (`CentroidTable` is
+//! `#[repr(C, align(16))]`). They are `const`s of the generated crate read by the step's code in
+//! other codegen units, where only the type's alignment is known; at 8 bytes every load of a
+//! membership row or of the sample points was a `movupd` of its own. Known to be aligned, they
+//! are operands of `minpd` and `mulpd`: 28 instructions per two-slot block instead of 33, and
+//! the step was about 2–3 % faster, the same bits (per step in the paired rounds of five bench
+//! runs of each build, alternating: 0.362–0.394 against 0.376–0.402 µs; the host slow that
+//! day). Built into one crate, where the compiler places the tables itself and so knows their
+//! alignment either way, the two layouts gave the same code and speed (0.99–1.00×).
+//!
 //! Nor does giving up the bits help. The midpoint sum over a uniform partition has a closed
 //! form: between two neighbouring peaks the aggregated set of strengths `a` and `b` is
 //! `max(min(a, 1 − s), min(b, s))`, four linear pieces whose breakpoints follow from `a` and

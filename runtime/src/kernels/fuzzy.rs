@@ -428,7 +428,14 @@ pub const fn centroid_width(terms: &[MembershipFn], universe: [f64; 2], resoluti
 /// `K` consecutive terms covering every term non-zero in it, with their memberships, and per
 /// term the blocks where it is non-zero. [`CentroidTable::centroid`] then sums only where a
 /// fired term can be non-zero, reading each block's strengths as one slice of the activation.
+///
+/// The layout is C's, aligned to 16 bytes, so that every row of four samples (the points and
+/// each block's memberships, all at offsets that are multiples of 16) is known to be 16-byte
+/// aligned wherever the table lives: the block loop's SSE2 loads then fold into its `minpd`
+/// and `mulpd` as memory operands, which an 8-byte-aligned table (a `const` in another crate)
+/// does not allow.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(16))]
 pub struct CentroidTable<const B: usize, const K: usize, const T: usize> {
     /// The output universe.
     pub universe: [f64; 2],
