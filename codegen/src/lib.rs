@@ -179,7 +179,9 @@
 //! without it. Nor did reading each block's strengths from a copy of the activation with every
 //! strength repeated per lane (whole-row loads in place of a broadcast per slot): 15.4× paired
 //! against 15.9× the run before, and later, with the tables aligned and each strength stored as
-//! an aligned pair by the rule firing itself, 0.96–0.99× (alternating windows as above). Nor did eight lanes in place of four (blocks of eight samples,
+//! an aligned pair by the rule firing itself, 0.96–0.99× (alternating windows as above); each
+//! block's sample points stored in the block itself, one stream of loads and one pointer instead
+//! of two, gave 1.01× (three runs), too little for a wider public table. Nor did eight lanes in place of four (blocks of eight samples,
 //! four accumulators per sum, a semantic change both engines would share): on a later day, on
 //! an AMD EPYC host of the same model, the four fuzzy systems took 0.48 against 0.37 µs and the
 //! step was 14.8× paired against 16.3× the run before. Nor did a branch that skips a slot whose
