@@ -180,9 +180,9 @@
 //! strength repeated per lane (whole-row loads in place of a broadcast per slot): 15.4× paired
 //! against 15.9× the run before, and later, with the tables aligned and each strength stored as
 //! an aligned pair by the rule firing itself, 0.96–0.99× (alternating windows as above); each
-//! block's sample points stored in the block itself, one stream of loads and one pointer instead
-//! of two, gave 1.01× (three runs), too little for a wider public table. Nor did eight lanes in place of four (blocks of eight samples,
-//! four accumulators per sum, a semantic change both engines would share): on a later day, on
+//! block's sample points stored in the block itself, one stream of loads and one pointer
+//! instead of two, gave 1.01× (three runs), too little for a wider public table. Nor did eight
+//! lanes in place of four (blocks of eight samples, four accumulators per sum, a semantic change both engines would share): on a later day, on
 //! an AMD EPYC host of the same model, the four fuzzy systems took 0.48 against 0.37 µs and the
 //! step was 14.8× paired against 16.3× the run before. Nor did a branch that skips a slot whose
 //! strength is zero (0.91–0.92×, alternating windows as above), or the shaping's operands
@@ -196,8 +196,9 @@
 //! are operands of `minpd` and `mulpd`: 28 instructions per two-slot block instead of 33, and
 //! the step was about 2–3 % faster, the same bits (per step in the paired rounds of five bench
 //! runs of each build, alternating: 0.362–0.394 against 0.376–0.402 µs; the host slow that
-//! day). Built into one crate, where the compiler places the tables itself and so knows their
-//! alignment either way, the two layouts gave the same code and speed (0.99–1.00×).
+//! day). In a test program that included the generated code as a module, the compiler folded
+//! the loads with either layout (it evidently saw where the tables were placed), and the two
+//! gave the same speed (0.99–1.00×): the gain is the folded loads alone.
 //!
 //! Nor does giving up the bits help. The midpoint sum over a uniform partition has a closed
 //! form: between two neighbouring peaks the aggregated set of strengths `a` and `b` is

@@ -408,6 +408,31 @@ const OVERLAPPING: [MembershipFn; 4] = [
 const OVERLAPPING_TABLE: CentroidTable<25, 4, 4> =
     CentroidTable::new(&OVERLAPPING, [-3.0, 3.0], 100);
 
+/// Every row of four samples a table's block loop reads (the points and each block's
+/// memberships) starts on a 16-byte boundary, which `CentroidTable`'s alignment promises the
+/// compiler; a reordered field or tuple would break it here rather than only slow the loop.
+#[test]
+fn every_row_of_a_centroid_table_is_16_byte_aligned() {
+    fn rows_aligned<const B: usize, const K: usize, const T: usize>(
+        table: &CentroidTable<B, K, T>,
+    ) {
+        assert_eq!(core::mem::align_of::<CentroidTable<B, K, T>>(), 16);
+        let rows = table.points.iter().chain(
+            table
+                .blocks
+                .iter()
+                .flat_map(|(_, _, degrees)| degrees.iter()),
+        );
+        for row in rows {
+            assert_eq!(row.as_ptr() as usize % 16, 0, "a row at {:p}", row.as_ptr());
+        }
+    }
+    rows_aligned(&SEVEN_TABLE);
+    rows_aligned(&OVERLAPPING_TABLE);
+    let on_the_stack = SEVEN_TABLE;
+    rows_aligned(&on_the_stack);
+}
+
 #[test]
 fn the_centroid_table_covers_terms_that_are_not_neighbours() {
     // Blocks near ±2.5 see the trapezoid and one outer triangle: the run spans all four.

@@ -432,8 +432,9 @@ pub const fn centroid_width(terms: &[MembershipFn], universe: [f64; 2], resoluti
 /// The layout is C's, aligned to 16 bytes, so that every row of four samples (the points and
 /// each block's memberships, all at offsets that are multiples of 16) is known to be 16-byte
 /// aligned wherever the table lives: the block loop's SSE2 loads then fold into its `minpd`
-/// and `mulpd` as memory operands, which an 8-byte-aligned table (a `const` in another crate)
-/// does not allow.
+/// and `mulpd` as memory operands, which code that knows only an 8-byte alignment (a
+/// generated controller reading a table placed in another codegen unit) cannot do.
+/// `every_row_of_a_centroid_table_is_16_byte_aligned` (runtime tests) keeps it so.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(16))]
 pub struct CentroidTable<const B: usize, const K: usize, const T: usize> {
