@@ -233,6 +233,12 @@
 //! (all four inputs of `adaptive`): that took `adaptive`'s file from 35.8 to 31.4 KB and about
 //! 5,600 to 4,600 tokens, and syn's parse plus prettyplease's printing of it from 13.0 to
 //! 10.7 ms (medians of 60 alternating rounds in one process on the 2.0 GHz host).
+//! Building the tokens is the rest, about a fifth of the whole (one run of 400 generations of
+//! `adaptive` on mimalloc, an AMD EPYC host: emission 0.79 ms, syn's parse 2.17 ms, printing
+//! 0.53 ms, of 3.58 ms): proc-macro2 allocates every identifier. Interpolating finished streams
+//! into others costs next to nothing, because a group's tokens are shared, not copied: `quote!`
+//! of the whole file's stream took 0.013 ms. Passing streams by value through the emitters
+//! would therefore gain nothing.
 //!
 //! The generator emits, parses and prints on one thread (`format.rs`). It used to parse and
 //! print the file's parts on two threads, each thread emitting the whole file itself
