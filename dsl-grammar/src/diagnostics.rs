@@ -261,12 +261,18 @@ fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index:
         let e = clamp_to_char(source, l.span.end.max(s));
         snippets.push((index.line(s), s, e, '-', Some(l.message.as_str())));
     }
+    // In source order, as rustc shows them: a label on an earlier line than the error (the
+    // first definition of a duplicate, the previous breakpoint) comes above it. The sort is
+    // stable, so on one line the primary marker stays first.
+    snippets.sort_by_key(|&(ln, ..)| ln);
     for (i, &(ln, s, e, mark, label)) in snippets.iter().enumerate() {
-        if i > 0 && ln == snippets[i - 1].0 {
+        let previous = i.checked_sub(1).map(|p| snippets[p].0);
+        if previous == Some(ln) {
             // Same line as the previous snippet: only the marker line.
         } else {
-            if i > 0 {
-                out.push_str(&format!("{pad} |\n"));
+            // Lines apart are separated by `...`; the next line follows directly.
+            if previous.is_some_and(|p| ln > p + 1) {
+                out.push_str("...\n");
             }
             let t = line_text(source, index, ln);
             out.push_str(&format!("{:>gutter$} | {}\n", ln + 1, shown_line(t)));
