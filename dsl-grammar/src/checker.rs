@@ -897,16 +897,42 @@ impl<'a> Checker<'a> {
         candidates.push("sum");
         let scheds: Vec<&str> = self.schedules.keys().copied().collect();
         candidates.extend(scheds);
-        let hint = did_you_mean(n, candidates).unwrap_or_else(|| {
-            "functions are min, max, abs, sgn, sqrt, atan, atan2, sin, cos, tan, exp, clamp, sum, and the schedules".into()
-        });
+        // A per-wheel signal as the only argument (`mean(mu)` in the road estimate, `peak(fz)`
+        // anywhere): the call was meant over the wheels, so say how to write that, and do not
+        // read the name as a scalar, which would add a second, misleading diagnostic (`fz`
+        // needs a wheel, `mu` read before the estimate writes it). After the road estimate a
+        // bare `mu` is the estimate, a scalar (`B2(mu)` is a schedule call).
+        let wheel_argument = match args {
+            [ast::Expr {
+                kind: ExprKind::Name(arg),
+                ..
+            }] => WHEEL_SIGNALS
+                .iter()
+                .any(|s| s.name() == arg.name && (s.name() != "mu" || stage == Stage::Road))
+                .then_some(arg.name.as_str()),
+            _ => None,
+        };
+        let hint = match (did_you_mean(n, candidates), wheel_argument) {
+            (Some(hint), _) => hint,
+            (None, Some(signal)) if matches!(n, "mean" | "avg" | "average") => format!(
+                "for the mean over the four wheels write `sum({signal}) / 4`"
+            ),
+            (None, Some(signal)) => format!(
+                "`sum({signal})` is the one function over the four wheels; the others \
+                 (min, max, abs, sgn, sqrt, atan, atan2, sin, cos, tan, exp, clamp) and the \
+                 schedules take scalars"
+            ),
+            (None, None) => "functions are min, max, abs, sgn, sqrt, atan, atan2, sin, cos, tan, exp, clamp, sum, and the schedules".into(),
+        };
         self.err(
             Diagnostic::new(r(func.span), format!("unknown function or schedule `{n}`"))
                 .with_label("not defined")
                 .with_hint(hint),
         );
-        for a in args {
-            self.expr(a, stage);
+        if wheel_argument.is_none() {
+            for a in args {
+                self.expr(a, stage);
+            }
         }
         (Expr::Const(0.0), Dim::Any)
     }
