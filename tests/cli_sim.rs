@@ -99,6 +99,11 @@ fn table_and_output_directory() {
     for key in ["yaw_rate_rms_error", "completed", "cone_violations"] {
         assert!(stdout.lines().any(|l| l.starts_with(key)), "{stdout}");
     }
+    // Each metric's SI unit stands beside its name.
+    for (key, unit) in [("yaw_rate_rms_error", "rad/s"), ("path_max_error", "m")] {
+        let row = stdout.lines().find(|l| l.starts_with(key)).unwrap_or("");
+        assert_eq!(row.split_whitespace().nth(1), Some(unit), "{stdout}");
+    }
     let svgs: Vec<PathBuf> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().path())

@@ -307,7 +307,7 @@ const LEADING: [&str; 16] = [
     "max_lateral_deviation",
 ];
 
-/// The side-by-side table: one row per metric, one column per strategy.
+/// The side-by-side table: one row per metric with its SI unit, one column per strategy.
 fn table(scenario: &str, runs: &[(String, Run)]) -> String {
     let columns: Vec<serde_json::Map<String, serde_json::Value>> = runs
         .iter()
@@ -331,31 +331,34 @@ fn table(scenario: &str, runs: &[(String, Run)]) -> String {
     keys.extend(rest);
 
     let mut rows: Vec<Vec<String>> = Vec::with_capacity(keys.len() + 1);
-    let mut header = vec![format!("scenario {scenario}")];
+    let mut header = vec![format!("scenario {scenario}"), "unit".to_string()];
     header.extend(runs.iter().map(|(name, _)| name.clone()));
     rows.push(header);
     for key in &keys {
-        let mut row = vec![key.clone()];
+        let unit = sim::Metrics::unit(key).unwrap_or("");
+        let mut row = vec![key.clone(), unit.to_string()];
         for column in &columns {
             row.push(column.get(key).map_or_else(|| "-".to_string(), cell));
         }
         rows.push(row);
     }
-    let widths: Vec<usize> = (0..=runs.len())
+    let widths: Vec<usize> = (0..runs.len() + 2)
         .map(|i| rows.iter().map(|r| r[i].chars().count()).max().unwrap_or(0))
         .collect();
     let mut out = String::new();
     for (n, row) in rows.iter().enumerate() {
         for (i, text) in row.iter().enumerate() {
-            if i == 0 {
-                out.push_str(&format!("{text:<width$}", width = widths[0]));
-            } else {
-                out.push_str(&format!("  {text:>width$}", width = widths[i]));
+            match i {
+                0 => out.push_str(&format!("{text:<width$}", width = widths[0])),
+                1 => out.push_str(&format!("  {text:<width$}", width = widths[1])),
+                _ => out.push_str(&format!("  {text:>width$}", width = widths[i])),
             }
         }
+        let trimmed = out.trim_end_matches(' ').len();
+        out.truncate(trimmed);
         out.push('\n');
         if n == 0 {
-            let total: usize = widths.iter().sum::<usize>() + 2 * runs.len();
+            let total: usize = widths.iter().sum::<usize>() + 2 * (runs.len() + 1);
             out.push_str(&"-".repeat(total));
             out.push('\n');
         }

@@ -95,6 +95,32 @@ pub struct Metrics {
     pub completed: bool,
 }
 
+impl Metrics {
+    /// The SI unit of the metric with JSON key `key`, as a `.yaw` file writes it (`""` for the
+    /// counts and flags); `None` for a key that is not a metric.
+    pub fn unit(key: &str) -> Option<&'static str> {
+        Some(match key {
+            "yaw_rate_rms_error"
+            | "yaw_rate_max_error"
+            | "yaw_rate_rms_error_intent"
+            | "yaw_rate_max_error_intent"
+            | "max_abs_yaw_rate" => "rad/s",
+            "sideslip_rms_error"
+            | "sideslip_max_error"
+            | "sideslip_rms_error_intent"
+            | "sideslip_max_error_intent"
+            | "max_abs_sideslip" => "rad",
+            "path_rms_error" | "path_max_error" | "max_lateral_deviation" | "final_x" => "m",
+            "max_abs_lateral_acceleration" => "m/s^2",
+            "time_outside_lanes" | "time_outside_stability_region" | "duration" => "s",
+            "rms_yaw_moment" | "rms_yaw_moment_demand" => "N*m",
+            "speed_rms_error" | "final_speed" => "m/s",
+            "cone_violations" | "fallback_steps" | "reached_end" | "completed" => "",
+            _ => return None,
+        })
+    }
+}
+
 /// Running sums behind [`Metrics`]; updating never allocates.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct MetricsAccumulator {
@@ -204,6 +230,18 @@ mod tests {
         assert!(outside_stability_region(0.0, 0.41));
         assert!(!outside_stability_region(0.2, -0.4));
         assert!(outside_stability_region(f64::NAN, 0.0));
+    }
+
+    #[test]
+    fn every_metric_has_a_unit() {
+        let Ok(serde_json::Value::Object(keys)) = serde_json::to_value(Metrics::default()) else {
+            panic!("metrics serialise as an object");
+        };
+        for key in keys.keys() {
+            assert!(Metrics::unit(key).is_some(), "no unit for `{key}`");
+        }
+        assert_eq!(Metrics::unit("yaw_rate_rms_error"), Some("rad/s"));
+        assert_eq!(Metrics::unit("no_such_metric"), None);
     }
 
     #[test]
