@@ -76,3 +76,22 @@ fn comments_survive_formatting_in_place() {
         "# file comment\nstrategy x \"d\"  # header\n\n# before vehicle\nvehicle {  # opening\n    mass  1 kg  # trailing\n\n    # own line\n    track 1.5 m\n    # before close\n}  # after close\n# at the end\n"
     );
 }
+
+#[test]
+fn a_crlf_file_keeps_its_line_endings() {
+    let path = format!("{}/strategies/adaptive.yaw", env!("CARGO_MANIFEST_DIR"));
+    let lf = std::fs::read_to_string(path).expect("adaptive.yaw");
+    let crlf = lf.replace('\n', "\r\n");
+    // The canonical file written with CRLF is canonical as it is, and formats to the same
+    // layout as with LF.
+    assert_eq!(yawc_dsl::format(&crlf).expect("parses"), crlf);
+    assert_eq!(yawc_dsl::format(&lf).expect("parses"), lf);
+    // A CRLF file out of layout is laid out with CRLF throughout.
+    let messy = crlf.replacen("mass         1411 kg", "mass 1411 kg", 1);
+    let formatted = yawc_dsl::format(&messy).expect("parses");
+    assert_eq!(formatted, crlf);
+    assert_eq!(
+        formatted.matches('\n').count(),
+        formatted.matches("\r\n").count()
+    );
+}

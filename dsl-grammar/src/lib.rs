@@ -85,9 +85,20 @@ pub fn compile(source: &str) -> Result<ir::Strategy, Diagnostics> {
 }
 
 /// The canonical layout of a syntactically valid file (comments kept, tables aligned).
+///
+/// Line endings follow the file's first line, as rustfmt's default does: a file written with
+/// CRLF (an editor on Windows) stays CRLF, every other file gets LF.
 pub fn format(source: &str) -> Result<String, Diagnostics> {
     let file = parse(source)?;
-    Ok(formatter::format(&file, source))
+    let formatted = formatter::format(&file, source);
+    let crlf = source
+        .find('\n')
+        .is_some_and(|end| source[..end].ends_with('\r'));
+    Ok(if crlf {
+        formatted.replace('\n', "\r\n")
+    } else {
+        formatted
+    })
 }
 
 /// The text of a file read as bytes, or a diagnostic at the first byte that is not UTF-8.
