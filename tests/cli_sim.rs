@@ -187,7 +187,9 @@ fn errors_exit_1_with_a_message() {
         let negative = yawc(&["--scenario", "dlc-mu-split", flag, "-0.2"], files);
         assert_eq!(negative.status.code(), Some(1), "{flag}");
         assert!(
-            text(&negative.stderr).contains("expected 0.05 to 1.5"),
+            text(&negative.stderr).contains(&format!(
+                "error: invalid {flag} `-0.2`: expected 0.05 to 1.5"
+            )),
             "{}",
             text(&negative.stderr)
         );

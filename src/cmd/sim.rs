@@ -123,6 +123,15 @@ fn execute(args: &Args) -> Result<(), String> {
             ) => {
                 format!("invalid --speed `{text}`: {expected}")
             }
+            // The other overrides are plain numbers: name them as flags, as clap does.
+            (
+                sim::ScenarioError::InvalidOverride {
+                    what,
+                    value,
+                    expected,
+                },
+                _,
+            ) => format!("invalid --{what} `{value}`: {expected}"),
             (e, _) => e.to_string(),
         })?;
     if driver.is_some() && !matches!(scenario.steering, sim::Steering::Preview(_)) {
