@@ -9,7 +9,7 @@ use std::collections::{HashMap, HashSet};
 use crate::ast::{self, ExprKind, Span};
 use crate::diagnostics::{did_you_mean, Diagnostic};
 use crate::ir::{self, Expr, Func, Signal, WheelSignal};
-use crate::units::{parse_unit, Dim};
+use crate::units::{parse_unit, unit_text, Dim};
 
 /// Most expression nodes lowered in one file (lets count at every use).
 const MAX_LOWERED_NODES: usize = 1_000_000;
@@ -367,7 +367,7 @@ impl<'a> Checker<'a> {
                     );
                 }
                 let (x, d) = self.expr(&e.expr, Stage::Road);
-                self.expect_dim(e.expr.span, d, Dim::NONE, "the road adhesion estimate");
+                self.expect_dim(&e.expr, d, Dim::NONE, "the road adhesion estimate");
                 x
             }
             None => Expr::Binary(
@@ -465,16 +465,19 @@ impl<'a> Checker<'a> {
         names.insert(n, (id.span, kind));
     }
 
-    fn expect_dim(&mut self, span: Span, got: Dim, expected: Dim, what: &str) -> bool {
+    fn expect_dim(&mut self, e: &ast::Expr, got: Dim, expected: Dim, what: &str) -> bool {
         if got.fits(expected) {
             return true;
         }
+        let hint = bare_factor_hint(e, got, expected).unwrap_or_else(|| {
+            format!(
+                "{what} is in {expected}; write a unit of that dimension after the number, or a bare number in SI"
+            )
+        });
         self.err(
-            Diagnostic::new(r(span), format!("wrong dimension for {what}"))
+            Diagnostic::new(r(e.span), format!("wrong dimension for {what}"))
                 .with_label(format!("this is in {got}, expected {expected}"))
-                .with_hint(format!(
-                    "{what} is in {expected}; write a unit of that dimension after the number, or a bare number in SI"
-                )),
+                .with_hint(hint),
         );
         false
     }
@@ -521,7 +524,7 @@ impl<'a> Checker<'a> {
     fn expr_inner(&mut self, e: &'a ast::Expr, stage: Stage) -> (Expr, Dim) {
         match &e.kind {
             ExprKind::Number { value, unit, .. } => match unit {
-                None => (Expr::Const(*value), Dim::Any),
+                None => (Expr::Const(*value), Dim::Bare),
                 Some(u) => match parse_unit(&u.text) {
                     Some((f, d)) => (Expr::Const(value * f), d),
                     None => {
@@ -653,7 +656,14 @@ impl<'a> Checker<'a> {
                             .with_label("the two sides have different dimensions")
                             .with_secondary(r(a.span), format!("this is in {da}"))
                             .with_secondary(r(b.span), format!("this is in {db}"))
-                            .with_hint("both sides of `+` and `-` must have the same dimension"),
+                            .with_hint(
+                                bare_factor_hint(b, db, da)
+                                    .or_else(|| bare_factor_hint(a, da, db))
+                                    .unwrap_or_else(|| {
+                                        "both sides of `+` and `-` must have the same dimension"
+                                            .to_string()
+                                    }),
+                            ),
                     );
                 }
                 let irop = if op == ast::BinOp::Add {
@@ -674,7 +684,7 @@ impl<'a> Checker<'a> {
                     );
                 }
                 let dim = match (da, const_eval(&y)) {
-                    (Dim::Any, _) => Dim::Any,
+                    (Dim::Any | Dim::Bare, _) => da,
                     (d, _) if d == Dim::NONE => Dim::NONE,
                     (d, Some(n)) if n.fract() == 0.0 && n.abs() <= 20.0 => d.powi(n as i32),
                     (d, Some(0.5)) => d.sqrt(),
@@ -842,7 +852,7 @@ impl<'a> Checker<'a> {
             let dims: Vec<Dim> = lowered.iter().map(|(_, d)| *d).collect();
             let dim = match f {
                 Func::Min | Func::Max | Func::Clamp | Func::Atan2 => {
-                    let mut joined = Dim::Any;
+                    let mut joined = Dim::Bare;
                     for (i, d) in dims.iter().enumerate() {
                         if !joined.fits(*d) {
                             self.err(
@@ -876,7 +886,12 @@ impl<'a> Checker<'a> {
                             )
                             .with_label(format!("this is in {}", dims[0]))
                             .with_hint(
-                                "divide by a reference quantity, or use `atan2(y, x)` for a ratio",
+                                bare_factor_hint(&args[0], dims[0], Dim::NONE).unwrap_or_else(
+                                    || {
+                                        "divide by a reference quantity, or use `atan2(y, x)` for a ratio"
+                                            .to_string()
+                                    },
+                                ),
                             ),
                         );
                     }
@@ -1035,7 +1050,12 @@ impl<'a> Checker<'a> {
                 component,
                 arg: Box::new(arg),
             },
-            value_dims.get(component).copied().unwrap_or(Dim::Any),
+            // Bare breakpoint values are SI of whatever dimension the call's place needs, as
+            // a bare parameter value is: the schedule's block stands apart from the formula.
+            match value_dims.get(component).copied() {
+                Some(Dim::Known(d)) => Dim::Known(d),
+                _ => Dim::Any,
+            },
         ))
     }
 
@@ -1046,7 +1066,7 @@ impl<'a> Checker<'a> {
         if self.errors.len() > before {
             return None;
         }
-        if !self.expect_dim(e.span, d, expected, what) {
+        if !self.expect_dim(e, d, expected, what) {
             return None;
         }
         match const_eval(&x) {
@@ -1286,7 +1306,7 @@ impl<'a> Checker<'a> {
             }
             seen.insert(t, l.target.span);
             let (e, d) = self.expr(&l.expr, Stage::Reference);
-            self.expect_dim(l.expr.span, d, dim, what);
+            self.expect_dim(&l.expr, d, dim, what);
             if t == "yaw_rate" {
                 out.yaw_rate_limit = Some(e);
             } else {
@@ -1795,7 +1815,7 @@ impl<'a> Checker<'a> {
         for (i, e) in [&rl.lo, &rl.hi].into_iter().enumerate() {
             let (v, d) = self.constant(e, dim, what)?;
             if let Some(((f, ud), uspan)) = unit {
-                if d != Dim::Any {
+                if d.is_known() {
                     self.err(
                         Diagnostic::new(r(e.span), "unit given twice")
                             .with_label("this bound has its own unit")
@@ -2635,7 +2655,7 @@ impl<'a> Checker<'a> {
             Some(x) => {
                 let (e, d) = self.expr(x, stage);
                 if stage == Stage::YawError {
-                    self.expect_dim(x.span, d, Dim::PER_S, "the yaw-rate error");
+                    self.expect_dim(x, d, Dim::PER_S, "the yaw-rate error");
                 }
                 (e, d)
             }
@@ -2980,6 +3000,34 @@ fn source_hint(e: &ast::Expr) -> String {
     }
 }
 
+/// The first bare number that is a factor of `e`'s product (through `*`, `/`, `-` and
+/// parentheses), such as eq 5's `0.02` in `0.02 * mu * g`.
+fn bare_factor(e: &ast::Expr) -> Option<&ast::Expr> {
+    match &e.kind {
+        ExprKind::Number { unit: None, .. } => Some(e),
+        ExprKind::Paren(x) | ExprKind::Neg(x) => bare_factor(x),
+        ExprKind::Binary(ast::BinOp::Mul, a, b) => bare_factor(a).or_else(|| bare_factor(b)),
+        ExprKind::Binary(ast::BinOp::Div, a, _) => bare_factor(a),
+        _ => None,
+    }
+}
+
+/// For a product of the wrong dimension with a bare number among its factors: the unit that
+/// number would need to carry to make it right, as a hint.
+fn bare_factor_hint(e: &ast::Expr, got: Dim, expected: Dim) -> Option<String> {
+    let number = bare_factor(e)?;
+    let ExprKind::Number { text, .. } = &number.kind else {
+        return None;
+    };
+    let Dim::Known(needed) = expected.per(got) else {
+        return None;
+    };
+    let unit = unit_text(needed)?;
+    Some(format!(
+        "a bare number is a pure number in a product: check the `*` and `/`, or, if `{text}` carries a unit, write it: `{text} {unit}`"
+    ))
+}
+
 fn si_unit(d: Dim) -> String {
     match d {
         Dim::Known([0, 0, 0]) => String::new(),
@@ -2987,7 +3035,7 @@ fn si_unit(d: Dim) -> String {
             let s = d.to_string();
             s.split(' ').next().unwrap_or("").to_string()
         }
-        Dim::Any => String::new(),
+        Dim::Bare | Dim::Any => String::new(),
     }
 }
 

@@ -1,17 +1,24 @@
 //! Physical dimensions and units: unit text → SI factor and dimension, dimension arithmetic.
 //!
 //! Dimensions are exponents of mass, length and time; angles are dimensionless (rad = 1,
-//! deg = π/180), so `rad/s` and `1/s` are the same dimension. A bare number has no fixed
-//! dimension ([`Dim::Any`]): it is taken as already in SI and fits wherever it is used, which is
-//! what makes formulas like `atan(0.02 * mu * g)` (eq 5, whose 0.02 silently carries s²/m)
-//! writable. A number *with* a unit has exactly that unit's dimension and is checked.
+//! deg = π/180), so `rad/s` and `1/s` are the same dimension. A number *with* a unit has exactly
+//! that unit's dimension and is checked. A bare number ([`Dim::Bare`]) is taken as already in
+//! SI: standing alone, or added to a quantity, it fits wherever it is used (`mass 1411`,
+//! `vx - 2`); as a factor of a product or quotient with a dimensioned quantity it is a pure
+//! number, so `0.85 * mu * g * vx` is checked as m²/s³ and refused where a yaw rate belongs. A
+//! constant that carries a unit in a formula says so: eq 5's `atan(0.02 s^2/m * mu * g)`.
 
 use std::fmt;
 
-/// Exponents of (kg, m, s), or "any" for expressions built from bare numbers.
+/// Exponents of (kg, m, s); or a bare number's "SI, whatever fits"; or "any" where the
+/// dimension cannot be known (after an error already reported), which fits everything so that
+/// one mistake gives one diagnostic.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Dim {
     Known([i8; 3]),
+    /// Built from bare numbers alone: fits any dimension, and is a pure number as a factor.
+    Bare,
+    /// Unknown: fits everything and stays unknown through any operation.
     Any,
 }
 
@@ -32,7 +39,9 @@ impl Dim {
     pub fn times(self, other: Dim) -> Dim {
         match (self, other) {
             (Dim::Known(a), Dim::Known(b)) => Dim::Known([a[0] + b[0], a[1] + b[1], a[2] + b[2]]),
-            _ => Dim::Any,
+            (Dim::Any, _) | (_, Dim::Any) => Dim::Any,
+            // A bare factor is a pure number.
+            (Dim::Bare, d) | (d, Dim::Bare) => d,
         }
     }
 
@@ -46,7 +55,7 @@ impl Dim {
                 let e = |x: i8| (x as i32 * n).clamp(-100, 100) as i8;
                 Dim::Known([e(a[0]), e(a[1]), e(a[2])])
             }
-            Dim::Any => Dim::Any,
+            other => other,
         }
     }
 
@@ -56,11 +65,17 @@ impl Dim {
             Dim::Known(a) if a.iter().all(|x| x % 2 == 0) => {
                 Dim::Known([a[0] / 2, a[1] / 2, a[2] / 2])
             }
+            Dim::Bare => Dim::Bare,
             _ => Dim::Any,
         }
     }
 
-    /// True when the two can stand for the same quantity (either unknown, or equal).
+    /// Whether this is a dimension of its own (not a bare number's, not unknown).
+    pub fn is_known(self) -> bool {
+        matches!(self, Dim::Known(_))
+    }
+
+    /// True when the two can stand for the same quantity (either bare or unknown, or equal).
     pub fn fits(self, other: Dim) -> bool {
         match (self, other) {
             (Dim::Known(a), Dim::Known(b)) => a == b,
@@ -74,17 +89,21 @@ impl Dim {
 
     /// The more informative of two fitting dimensions.
     pub fn join(self, other: Dim) -> Dim {
-        match self {
-            Dim::Any => other,
-            known => known,
+        match (self, other) {
+            (Dim::Known(_), _) => self,
+            (Dim::Bare, _) => other,
+            (Dim::Any, Dim::Known(_)) => other,
+            (Dim::Any, _) => Dim::Any,
         }
     }
 }
 
 impl fmt::Display for Dim {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let Dim::Known(e) = *self else {
-            return f.write_str("any");
+        let e = match *self {
+            Dim::Known(e) => e,
+            Dim::Bare => return f.write_str("SI (a bare number)"),
+            Dim::Any => return f.write_str("any"),
         };
         let named = match e {
             [0, 0, 0] => Some("1 (dimensionless, e.g. rad)"),
@@ -128,6 +147,46 @@ impl fmt::Display for Dim {
             write!(f, "{num}/{}", den.join("/"))
         }
     }
+}
+
+/// A dimension written as the language's unit text (`s^2/m`, `kg*m^2`, `m^-1`), or `None` for
+/// a pure number.
+pub fn unit_text(exponents: [i8; 3]) -> Option<String> {
+    let factor = |name: &str, x: i8| {
+        if x == 1 {
+            name.to_string()
+        } else {
+            format!("{name}^{x}")
+        }
+    };
+    let names = ["kg", "m", "s"];
+    let up: Vec<String> = names
+        .iter()
+        .zip(exponents)
+        .filter(|(_, x)| *x > 0)
+        .map(|(n, x)| factor(n, x))
+        .collect();
+    let down: Vec<(&str, i8)> = names
+        .iter()
+        .zip(exponents)
+        .filter(|(_, x)| *x < 0)
+        .map(|(n, x)| (*n, x))
+        .collect();
+    if up.is_empty() {
+        let ((first, x), rest) = down.split_first()?;
+        let mut text = factor(first, *x);
+        for (n, x) in rest {
+            text.push('/');
+            text.push_str(&factor(n, -x));
+        }
+        return Some(text);
+    }
+    let mut text = up.join("*");
+    for (n, x) in down {
+        text.push('/');
+        text.push_str(&factor(n, -x));
+    }
+    Some(text)
 }
 
 /// Every unit name the language knows (the grammar's `unit_name`).
@@ -209,6 +268,38 @@ mod tests {
         assert_eq!(d, Dim::PER_S);
         assert_eq!(parse_unit("N*m*s/rad").unwrap().1, Dim::Known([1, 2, -1]));
         assert_eq!(parse_unit("furlong"), None);
+    }
+
+    #[test]
+    fn a_bare_factor_is_a_pure_number_and_an_unknown_stays_unknown() {
+        assert_eq!(Dim::Bare.times(Dim::M_PER_S2), Dim::M_PER_S2);
+        assert_eq!(Dim::M_PER_S.per(Dim::Bare), Dim::M_PER_S);
+        assert_eq!(Dim::Bare.per(Dim::S), Dim::PER_S);
+        assert_eq!(Dim::Bare.times(Dim::Bare), Dim::Bare);
+        assert_eq!(Dim::Any.times(Dim::M), Dim::Any);
+        assert_eq!(Dim::Bare.times(Dim::Any), Dim::Any);
+        // In a sum a bare number takes the other side's dimension.
+        assert!(Dim::Bare.fits(Dim::M_PER_S));
+        assert_eq!(Dim::Bare.join(Dim::M_PER_S), Dim::M_PER_S);
+        assert_eq!(Dim::M_PER_S.join(Dim::Bare), Dim::M_PER_S);
+    }
+
+    #[test]
+    fn unit_text_parses_back_to_its_dimension() {
+        for e in [
+            [0, -1, 2],
+            [1, 2, 0],
+            [0, -1, 0],
+            [0, -1, -2],
+            [1, 1, -2],
+            [0, 0, -1],
+            [0, 2, -3],
+        ] {
+            let text = unit_text(e).unwrap();
+            assert_eq!(parse_unit(&text), Some((1.0, Dim::Known(e))), "{text}");
+        }
+        assert_eq!(unit_text([0, -1, 2]).as_deref(), Some("s^2/m"));
+        assert_eq!(unit_text([0, 0, 0]), None);
     }
 
     #[test]
