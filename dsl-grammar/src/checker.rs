@@ -147,6 +147,8 @@ struct ScheduleInfo {
     width: usize,
     param_dim: Dim,
     value_dims: Vec<Dim>,
+    /// Each component's smallest value over the breakpoints, and where it is written.
+    least: Vec<Option<(f64, Span)>>,
 }
 
 struct FuzzyInfo {
@@ -612,12 +614,15 @@ impl<'a> Checker<'a> {
     }
 
     fn unknown_unit(&mut self, u: &ast::Unit) {
-        let hint = did_you_mean(&u.text, crate::units::UNIT_NAMES).unwrap_or_else(|| {
-            format!(
-                "units are {}, combined without spaces like `N*m` or `kN/rad`",
-                crate::units::UNIT_NAMES.join(", ")
-            )
-        });
+        let hint = familiar_unit(&u.text)
+            .map(str::to_string)
+            .or_else(|| did_you_mean(&u.text, crate::units::UNIT_NAMES))
+            .unwrap_or_else(|| {
+                format!(
+                    "units are {}, combined without spaces like `N*m` or `kN/rad`",
+                    crate::units::UNIT_NAMES.join(", ")
+                )
+            });
         self.err(
             Diagnostic::new(r(u.span), format!("unknown unit `{}`", u.text))
                 .with_label("not a unit")
@@ -642,7 +647,10 @@ impl<'a> Checker<'a> {
         stage: Stage,
     ) -> (Expr, Dim) {
         let (x, da) = self.expr(a, stage);
+        let before = self.errors.len();
         let (y, db) = self.expr(b, stage);
+        // A divisor that failed to lower stands in as 0; that zero is not the user's.
+        let divisor_lowered = self.errors.len() == before;
         let (irop, dim) = match op {
             ast::BinOp::Add | ast::BinOp::Sub => {
                 if !da.fits(db) {
@@ -674,7 +682,16 @@ impl<'a> Checker<'a> {
                 (irop, da.join(db))
             }
             ast::BinOp::Mul => (ir::BinOp::Mul, da.times(db)),
-            ast::BinOp::Div => (ir::BinOp::Div, da.per(db)),
+            ast::BinOp::Div => {
+                if divisor_lowered && const_eval(&y) == Some(0.0) {
+                    self.err(
+                        Diagnostic::new(r(b.span), "division by zero")
+                            .with_label("this is 0")
+                            .with_hint("a quotient by zero is infinite at every step"),
+                    );
+                }
+                (ir::BinOp::Div, da.per(db))
+            }
             ast::BinOp::Pow => {
                 if !db.is_dimensionless() {
                     self.err(
@@ -782,9 +799,15 @@ impl<'a> Checker<'a> {
         candidates.extend(WHEEL_SIGNALS.iter().map(|s| s.name()));
         let lets: Vec<&str> = self.lets.keys().copied().collect();
         candidates.extend(lets);
-        let hint = did_you_mean(n, candidates).unwrap_or_else(|| {
-            "names are signals (vx, yaw_rate, beta, mu, ...), constants (g, pi) and `let` definitions".into()
-        });
+        let hint = if crate::units::UNIT_NAMES.contains(&n) {
+            format!(
+                "`{n}` is a unit: a unit is one token joined to its number, without spaces, e.g. `340 N*m`"
+            )
+        } else {
+            did_you_mean(n, candidates).unwrap_or_else(|| {
+                "names are signals (vx, yaw_rate, beta, mu, ...), constants (g, pi) and `let` definitions".into()
+            })
+        };
         let label = if self.fuzzy.contains_key(n) {
             "a fuzzy block, not a value"
         } else {
@@ -844,7 +867,9 @@ impl<'a> Checker<'a> {
         }
         if let Some((_, f)) = FUNCS.iter().find(|(name, _)| *name == n) {
             let f = *f;
+            let before = self.errors.len();
             let lowered: Vec<(Expr, Dim)> = args.iter().map(|a| self.expr(a, stage)).collect();
+            let args_lowered = self.errors.len() == before;
             if lowered.len() != f.arity() {
                 self.arity(func, span, f.arity(), lowered.len());
                 return (Expr::Const(0.0), Dim::Any);
@@ -876,7 +901,19 @@ impl<'a> Checker<'a> {
                 }
                 Func::Abs => dims[0],
                 Func::Sgn => Dim::NONE,
-                Func::Sqrt => dims[0].sqrt(),
+                Func::Sqrt => {
+                    if let Some(v) = const_eval(&lowered[0].0).filter(|v| args_lowered && *v < 0.0)
+                    {
+                        self.err(
+                            Diagnostic::new(r(args[0].span), "square root of a negative number")
+                                .with_label(format!("this is {}", show(v)))
+                                .with_hint(
+                                    "the square root of a negative number is not a number (NaN)",
+                                ),
+                        );
+                    }
+                    dims[0].sqrt()
+                }
                 Func::Atan | Func::Sin | Func::Cos | Func::Tan | Func::Exp => {
                     if !dims[0].is_dimensionless() {
                         self.err(
@@ -1149,7 +1186,65 @@ impl<'a> Checker<'a> {
                 max_speed: get(&motor, "max_speed")?,
             },
         };
+        self.vehicle_consistency(b, &v);
         Some(v)
+    }
+
+    /// Parameters plausible one by one but not together: a wheelbase no car has, a motor
+    /// speed limit no road speed matches (`1200 rad/s` meant as `1200 rpm`).
+    fn vehicle_consistency(&mut self, b: &'a ast::Block, v: &ir::Vehicle) {
+        let value = |block: &'a ast::Block, key: &str| {
+            block.entries.iter().find_map(|e| match &e.value {
+                ast::EntryValue::Expr(x) if e.key.name == key => Some(x),
+                _ => None,
+            })
+        };
+        let wheelbase = v.cg_to_front + v.cg_to_rear;
+        if !(0.5..=6.0).contains(&wheelbase) {
+            if let (Some(front), Some(rear)) = (value(b, "cg_to_front"), value(b, "cg_to_rear")) {
+                self.err(
+                    Diagnostic::new(r(rear.span), "implausible wheelbase")
+                        .with_label(format!(
+                            "cg_to_front + cg_to_rear = {} m",
+                            show(wheelbase)
+                        ))
+                        .with_secondary(r(front.span), "cg_to_front")
+                        .with_hint("the two are the distances from the centre of gravity to each axle (a passenger car's wheelbase is 2-3.5 m); check the units"),
+                );
+            }
+        }
+        let road_speed = v.motor.max_speed * v.wheel_radius;
+        if !(2.0..=150.0).contains(&road_speed) {
+            let motor = b.entries.iter().find_map(|e| match &e.value {
+                ast::EntryValue::Block(inner) if e.key.name == "motor" => Some(inner),
+                _ => None,
+            });
+            if let Some(x) = motor.and_then(|m| value(m, "max_speed")) {
+                let rpm = std::f64::consts::PI / 30.0;
+                let hint = match &x.kind {
+                    ExprKind::Number { text, unit, .. }
+                        if unit.as_ref().is_none_or(|u| u.text != "rpm")
+                            && (2.0..=150.0).contains(
+                                &(text.parse::<f64>().unwrap_or(0.0) * rpm * v.wheel_radius),
+                            ) =>
+                    {
+                        format!("`max_speed` is the motor's top speed, and the wheel's; did you mean `{text} rpm`?")
+                    }
+                    _ => "`max_speed` is the motor's top speed, and the wheel's; check the unit"
+                        .to_string(),
+                };
+                self.err(
+                    Diagnostic::new(r(x.span), "implausible motor speed limit")
+                        .with_label(format!(
+                            "{} rad/s at wheel_radius {} m is {} km/h of road speed",
+                            show(v.motor.max_speed),
+                            show(v.wheel_radius),
+                            show((road_speed * 3.6).round())
+                        ))
+                        .with_hint(hint),
+                );
+            }
+        }
     }
 
     /// Read `key value` entries against a parameter table: unknown, duplicate, missing, wrong
@@ -1342,6 +1437,7 @@ impl<'a> Checker<'a> {
         }
         let mut breakpoints: Vec<f64> = Vec::new();
         let mut values: Vec<Vec<f64>> = Vec::new();
+        let mut least: Vec<Option<(f64, Span)>> = Vec::new();
         let mut dims: Vec<Dim> = Vec::new();
         let mut width: Option<(usize, Span)> = None;
         let mut last: Option<(f64, Span)> = None;
@@ -1367,7 +1463,7 @@ impl<'a> Checker<'a> {
                 last = Some((x, e.at.span));
                 breakpoints.push(x);
             }
-            let comps: Vec<&ast::Expr> = match &e.value {
+            let comps: Vec<&'a ast::Expr> = match &e.value {
                 ast::Value::Scalar(x) => vec![x],
                 ast::Value::Vector(xs, _) => xs.iter().collect(),
             };
@@ -1396,6 +1492,12 @@ impl<'a> Checker<'a> {
                 let expected = dims.get(i).copied().unwrap_or(Dim::Any);
                 if let Some((v, d)) = self.constant(c, expected, "a schedule value") {
                     row.push(v);
+                    if least.len() <= i {
+                        least.resize(i + 1, None);
+                    }
+                    if least[i].is_none_or(|(m, _)| v < m) {
+                        least[i] = Some((v, c.span));
+                    }
                     if i >= dims.len() {
                         dims.push(d);
                     } else {
@@ -1412,6 +1514,7 @@ impl<'a> Checker<'a> {
             width,
             param_dim,
             value_dims: dims,
+            least,
         });
         if self.errors.len() > before {
             return None;
@@ -1942,20 +2045,29 @@ impl<'a> Checker<'a> {
                             .with_hint("define terms like `Z triangle(-1, 0, 1)`"),
                     );
                 }
+                let mut all_valid = true;
                 for td in terms {
                     if dup(self, &td.name) {
                         continue;
                     }
-                    if let Some(m) = self.membership(td, universe) {
-                        out.push(ir::Term {
-                            name: td.name.name.clone(),
-                            membership: m,
-                        });
-                    }
+                    // A term whose shape was refused keeps its name, with a stand-in shape
+                    // over the whole universe, so that its uses in the rules raise nothing more.
+                    let membership = self.membership(td, universe).unwrap_or_else(|| {
+                        all_valid = false;
+                        ir::Membership::Triangle {
+                            a: universe[0],
+                            b: 0.5 * (universe[0] + universe[1]),
+                            c: universe[1],
+                        }
+                    });
+                    out.push(ir::Term {
+                        name: td.name.name.clone(),
+                        membership,
+                    });
                 }
                 // An input value no term covers fires no rule. (A gap in the output universe
                 // only narrows what the output can reach, which may be intended.)
-                if is_input && out.len() == terms.len() {
+                if is_input && all_valid && out.len() == terms.len() {
                     if let Some((a, b)) = coverage_gap(&out, universe) {
                         self.err(
                             Diagnostic::new(r(t.span), format!("the terms of `{}` leave a gap", v.name.name))
@@ -2715,7 +2827,12 @@ impl<'a> Checker<'a> {
                             ),
                         )
                         .with_label(format!("this is {}", show(v)))
-                        .with_hint(format!("leave `{k}` out for no limit")),
+                        .with_hint(if k == "derivative_filter" {
+                            "it is the filter's time constant; leave it out (or 0 s) for the raw difference quotient"
+                                .to_string()
+                        } else {
+                            format!("leave `{k}` out for no limit")
+                        }),
                     );
                 }
             }
@@ -2792,8 +2909,40 @@ impl<'a> Checker<'a> {
                 ast::AllocItemKind::FrictionInCost(on) => friction_in_cost = *on,
                 ast::AllocItemKind::DemandWeight(v) => demand_weight = self.demand_weight(v),
                 ast::AllocItemKind::Xi(x) => {
+                    let before = self.errors.len();
                     let (e, _) = self.expr(x, Stage::Allocation);
-                    if let Some(v) = const_eval(&e) {
+                    // The placeholder value of a failed expression is not the user's.
+                    let failed = self.errors.len() > before;
+                    // A schedule read as it is must stay positive at every breakpoint.
+                    let scheduled = match &e {
+                        Expr::Schedule {
+                            schedule,
+                            component,
+                            ..
+                        } => self
+                            .schedules
+                            .iter()
+                            .find(|(_, info)| info.index == *schedule)
+                            .and_then(|(name, info)| {
+                                info.least
+                                    .get(*component)
+                                    .copied()
+                                    .flatten()
+                                    .map(|l| (*name, l))
+                            }),
+                        _ => None,
+                    };
+                    if let Some((name, (least, at))) = scheduled.filter(|(_, (v, _))| *v <= 0.0) {
+                        self.err(
+                            Diagnostic::new(r(at), "`xi` must be positive")
+                                .with_label(format!("schedule `{name}` gives {} here", show(least)))
+                                .with_secondary(r(x.span), "read as `xi` here")
+                                .with_hint(
+                                    "ξ weighs the demand residual against the tyre workload",
+                                ),
+                        );
+                    }
+                    if let Some(v) = const_eval(&e).filter(|_| !failed) {
                         if v <= 0.0 || !v.is_finite() {
                             self.err(
                                 Diagnostic::new(r(x.span), "`xi` must be positive")
@@ -2998,6 +3147,24 @@ fn source_hint(e: &ast::Expr) -> String {
         ExprKind::Number { text, .. } => text.clone(),
         _ => "...".into(),
     }
+}
+
+/// What to write instead of a unit an engineer might reach for that the language spells
+/// otherwise (spelling suggestions would mislead here: `g` is nearest to `J`).
+fn familiar_unit(text: &str) -> Option<&'static str> {
+    Some(match text {
+        "g" => "grams are not a unit here (`g` is the gravity constant): give the mass in kg, e.g. `1.411 kg`",
+        "t" => "tonnes are not a unit here: give the mass in kg, e.g. `1411 kg`",
+        "lb" | "lbs" => "pounds are not a unit here: give the mass in kg",
+        "Nm" | "kNm" => "write a product of units with `*`: `N*m`, `kN*m`",
+        "sec" => "seconds are `s`",
+        "min" => "minutes are not a unit here: give the time in s",
+        "mph" => "miles per hour are not a unit here: give the speed in km/h or m/s",
+        "kph" | "kmh" => "kilometres per hour are `km/h`",
+        "mps" => "metres per second are `m/s`",
+        "Nms" => "write a product of units with `*`: `N*m*s`",
+        _ => return None,
+    })
 }
 
 /// The first bare number that is a factor of `e`'s product (through `*`, `/`, `-` and
