@@ -2294,6 +2294,18 @@ impl<'a> Checker<'a> {
         }
         let (row_in, col_in) = (&inputs[axis[0]], &inputs[axis[1]]);
         let term_index = |v: &ir::FuzzyInput, n: &str| v.terms.iter().position(|t| t.name == n);
+        // A first row without its `:` reads as more header: say so once, not a repeat per cell.
+        let width = col_in.terms.len();
+        if let Some(label) = t.header.get(width).filter(|h| {
+            t.header.len() == 2 * width + 1
+                && t.header[..width]
+                    .iter()
+                    .all(|c| term_index(col_in, &c.name).is_some())
+                && term_index(row_in, &h.name).is_some()
+        }) {
+            self.missing_row_colon(label, "more of the header");
+            return;
+        }
         // Header: the column input's terms, each once.
         let mut cols: Vec<Option<usize>> = Vec::new();
         let mut col_seen: HashMap<usize, Span> = HashMap::new();
@@ -2310,6 +2322,9 @@ impl<'a> Checker<'a> {
                             .with_secondary(r(*first), "first here")
                             .with_hint("each term of the column input heads one column"),
                         );
+                        // Its cells would repeat the first column's rules: not read.
+                        cols.push(None);
+                        continue;
                     }
                     col_seen.insert(k, h.span);
                     cols.push(Some(k));
@@ -2357,6 +2372,7 @@ impl<'a> Checker<'a> {
             );
         }
         let mut row_seen: HashMap<usize, Span> = HashMap::new();
+        let mut unknown_outputs: HashSet<&str> = HashSet::new();
         for row in &t.rows {
             let rk = match term_index(row_in, &row.label.name) {
                 Some(k) => {
@@ -2380,6 +2396,17 @@ impl<'a> Checker<'a> {
                     None
                 }
             };
+            let n = t.header.len();
+            if row.cells.len() > n && n == col_in.terms.len() {
+                if let Some(Some(label)) = row.cells.get(n) {
+                    if (row.cells.len() - n).is_multiple_of(n + 1)
+                        && term_index(row_in, &label.name).is_some()
+                    {
+                        self.missing_row_colon(label, "more cells of the row above");
+                        continue;
+                    }
+                }
+            }
             if row.cells.len() != t.header.len() && t.header.len() == col_in.terms.len() {
                 let what = if row.cells.len() < t.header.len() {
                     "a hole"
@@ -2407,7 +2434,10 @@ impl<'a> Checker<'a> {
             for (ci, cell) in row.cells.iter().enumerate() {
                 let Some(cell) = cell else { continue };
                 let Some(out) = ir_output.terms.iter().position(|t| t.name == cell.name) else {
-                    self.unknown_term(cell, &ir_output.name, &ir_output.terms);
+                    // Once per name: a term set that lacks it is one mistake, not one a cell.
+                    if unknown_outputs.insert(cell.name.as_str()) {
+                        self.unknown_term(cell, &ir_output.name, &ir_output.terms);
+                    }
                     continue;
                 };
                 let (Some(rk), Some(ck)) = (rk, cols.get(ci).copied().flatten()) else {
@@ -2460,6 +2490,17 @@ impl<'a> Checker<'a> {
                 )),
             );
         }
+    }
+
+    fn missing_row_colon(&mut self, label: &ast::Ident, read_as: &str) {
+        self.err(
+            Diagnostic::new(
+                r(label.span),
+                format!("expected `:` after the row label `{}`", label.name),
+            )
+            .with_label(format!("without it, this row is read as {read_as}"))
+            .with_hint(format!("write `{}:` at the start of the row", label.name)),
+        );
     }
 
     fn unknown_term(&mut self, id: &ast::Ident, var: &str, terms: &[ir::Term]) {
