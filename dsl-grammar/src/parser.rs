@@ -275,6 +275,9 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
     if found.is_empty() && open_brackets(source) > 0 {
         return Some("the file ends inside a block or bracket: is a `}` or `)` missing?".into());
     }
+    if let Some(hint) = unclosed_hint(source, pos, found, RESERVED) {
+        return Some(hint);
+    }
     if expected.contains(&"an operator") && found.starts_with(|c: char| c.is_ascii_digit()) {
         return Some(
             "two values in a row: separate schedule entries with `,` and statements with a newline or `;`"
@@ -282,6 +285,108 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
         );
     }
     None
+}
+
+/// Where a bracket left open above the error is the likelier cause: a `(` or `[` not closed
+/// before a keyword or a later line, or a `{` still open where a line starts a top-level item.
+fn unclosed_hint(source: &str, pos: usize, found: &str, keywords: &[&str]) -> Option<String> {
+    const TOP_LEVEL: &[&str] = &[
+        "vehicle",
+        "reference",
+        "estimate",
+        "schedule",
+        "fuzzy_pid",
+        "fuzzy",
+        "pid",
+        "allocate",
+        "let",
+    ];
+    let open = open_before(source, pos);
+    let &(at, bracket) = open.last()?;
+    let line_of = |offset: usize| source[..offset].matches('\n').count() + 1;
+    let column_of = |offset: usize| offset - source[..offset].rfind('\n').map_or(0, |n| n + 1) + 1;
+    let first_word_at = |offset: usize| -> &str {
+        let line_start = source[..offset].rfind('\n').map_or(0, |n| n + 1);
+        source[line_start..]
+            .trim_start()
+            .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .next()
+            .unwrap_or("")
+    };
+    let first_word = first_word_at(pos);
+    // A top-level item's block opened inside another block: the one above was not closed.
+    if let Some(&(inner, _)) = open
+        .iter()
+        .skip(1)
+        .find(|(o, b)| *b == b'{' && TOP_LEVEL.contains(&first_word_at(*o)))
+    {
+        let outer = open[0].0;
+        return Some(format!(
+            "`{}` on line {} starts a top-level item, but the `{{` opened at line {}, column {} is still open there: is a `}}` missing above line {}?",
+            first_word_at(inner),
+            line_of(inner),
+            line_of(outer),
+            column_of(outer),
+            line_of(inner)
+        ));
+    }
+    let opened = format!(
+        "the `{}` opened at line {}, column {}",
+        bracket as char,
+        line_of(at),
+        column_of(at)
+    );
+    match bracket {
+        b'(' | b'[' if keywords.contains(&found) || line_of(pos) > line_of(at) => {
+            Some(format!("{opened} is not closed"))
+        }
+        b'{' if TOP_LEVEL.contains(&first_word) && line_of(at) < line_of(pos) => {
+            let block = open
+                .iter()
+                .rev()
+                .find(|(_, b)| *b == b'{')
+                .map_or(at, |(o, _)| *o);
+            Some(format!(
+                "`{first_word}` starts a top-level item, but the `{{` opened at line {}, column {} is still open: is a `}}` missing above?",
+                line_of(block),
+                column_of(block)
+            ))
+        }
+        _ => None,
+    }
+}
+
+/// The brackets still open at `pos`, outermost first, with their offsets (strings and
+/// comments skipped).
+fn open_before(source: &str, pos: usize) -> Vec<(usize, u8)> {
+    let b = &source.as_bytes()[..pos.min(source.len())];
+    let mut open = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        match b[i] {
+            b'#' => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            b'"' => {
+                i += 1;
+                while i < b.len() && b[i] != b'"' && b[i] != b'\n' {
+                    if b[i] == b'\\' {
+                        i += 1;
+                    }
+                    i += 1;
+                }
+            }
+            c @ (b'(' | b'[' | b'{') => open.push((i, c)),
+            b')' | b']' | b'}' => {
+                open.pop();
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    open
 }
 
 /// How many `(`, `[`, `{` are still open at the end of the text (strings and comments skipped).
