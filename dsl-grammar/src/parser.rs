@@ -228,36 +228,46 @@ fn syntax_error(source: &str, map: &Compact, e: pest::error::Error<Rule>) -> Dia
     )
 }
 
+/// The words that open a top-level item.
+const TOP_LEVEL: &[&str] = &[
+    "vehicle",
+    "reference",
+    "estimate",
+    "schedule",
+    "fuzzy_pid",
+    "fuzzy",
+    "pid",
+    "allocate",
+    "let",
+];
+
+/// The language's other keywords.
+const KEYWORDS: &[&str] = &[
+    "strategy",
+    "input",
+    "output",
+    "terms",
+    "and",
+    "implication",
+    "aggregation",
+    "defuzzifier",
+    "rules",
+    "if",
+    "then",
+    "is",
+    "over",
+    "universe",
+];
+
+fn is_reserved_word(word: &str) -> bool {
+    TOP_LEVEL.contains(&word) || KEYWORDS.contains(&word)
+}
+
 fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Option<String> {
-    const RESERVED: &[&str] = &[
-        "strategy",
-        "vehicle",
-        "reference",
-        "estimate",
-        "schedule",
-        "fuzzy_pid",
-        "fuzzy",
-        "pid",
-        "allocate",
-        "let",
-        "input",
-        "output",
-        "terms",
-        "and",
-        "implication",
-        "aggregation",
-        "defuzzifier",
-        "rules",
-        "if",
-        "then",
-        "is",
-        "over",
-        "universe",
-    ];
     if pos == 0 && !source.trim_start().starts_with("strategy") {
         return Some("a strategy file starts with `strategy NAME \"description\"`".into());
     }
-    if RESERVED.contains(&found) && expected.contains(&"a name") {
+    if is_reserved_word(found) && expected.contains(&"a name") {
         return Some(format!(
             "`{found}` is a keyword and can't be used as a name"
         ));
@@ -275,7 +285,7 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
     if found.is_empty() && open_brackets(source) > 0 {
         return Some("the file ends inside a block or bracket: is a `}` or `)` missing?".into());
     }
-    if let Some(hint) = unclosed_hint(source, pos, found, RESERVED) {
+    if let Some(hint) = unclosed_hint(source, pos, found) {
         return Some(hint);
     }
     if expected.contains(&"an operator") && found.starts_with(|c: char| c.is_ascii_digit()) {
@@ -289,18 +299,7 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
 
 /// Where a bracket left open above the error is the likelier cause: a `(` or `[` not closed
 /// before a keyword or a later line, or a `{` still open where a line starts a top-level item.
-fn unclosed_hint(source: &str, pos: usize, found: &str, keywords: &[&str]) -> Option<String> {
-    const TOP_LEVEL: &[&str] = &[
-        "vehicle",
-        "reference",
-        "estimate",
-        "schedule",
-        "fuzzy_pid",
-        "fuzzy",
-        "pid",
-        "allocate",
-        "let",
-    ];
+fn unclosed_hint(source: &str, pos: usize, found: &str) -> Option<String> {
     let open = open_before(source, pos);
     let &(at, bracket) = open.last()?;
     let line_of = |offset: usize| source[..offset].matches('\n').count() + 1;
@@ -337,7 +336,7 @@ fn unclosed_hint(source: &str, pos: usize, found: &str, keywords: &[&str]) -> Op
         column_of(at)
     );
     match bracket {
-        b'(' | b'[' if keywords.contains(&found) || line_of(pos) > line_of(at) => {
+        b'(' | b'[' if is_reserved_word(found) || line_of(pos) > line_of(at) => {
             Some(format!("{opened} is not closed"))
         }
         b'{' if TOP_LEVEL.contains(&first_word) && line_of(at) < line_of(pos) => {
@@ -391,28 +390,7 @@ fn open_before(source: &str, pos: usize) -> Vec<(usize, u8)> {
 
 /// How many `(`, `[`, `{` are still open at the end of the text (strings and comments skipped).
 fn open_brackets(source: &str) -> usize {
-    let b = source.as_bytes();
-    let (mut depth, mut i) = (0usize, 0);
-    while i < b.len() {
-        match b[i] {
-            b'#' => {
-                while i < b.len() && b[i] != b'\n' {
-                    i += 1;
-                }
-            }
-            b'"' => {
-                i += 1;
-                while i < b.len() && b[i] != b'"' && b[i] != b'\n' {
-                    i += 1;
-                }
-            }
-            b'(' | b'[' | b'{' => depth += 1,
-            b')' | b']' | b'}' => depth = depth.saturating_sub(1),
-            _ => {}
-        }
-        i += 1;
-    }
-    depth
+    open_before(source, source.len()).len()
 }
 
 fn join_or(items: &[&str]) -> String {
