@@ -264,7 +264,10 @@ fn is_reserved_word(word: &str) -> bool {
 }
 
 fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Option<String> {
-    if pos == 0 && !source.trim_start().starts_with("strategy") {
+    let before_is_blank = source[..pos]
+        .lines()
+        .all(|line| line.trim().is_empty() || line.trim_start().starts_with('#'));
+    if before_is_blank && found != "strategy" {
         return Some("a strategy file starts with `strategy NAME \"description\"`".into());
     }
     if is_reserved_word(found) && expected.contains(&"a name") {

@@ -119,6 +119,8 @@ impl fmt::Display for Dim {
             [1, 2, -3] => Some("W"),
             [1, 2, 0] => Some("kg*m^2"),
             [1, 0, -1] => Some("N*s/m"),
+            [1, 0, -2] => Some("N/m"),
+            [1, 1, -1] => Some("N*s"),
             [1, 2, -1] => Some("N*m*s"),
             _ => None,
         };
