@@ -291,6 +291,20 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
     if let Some(hint) = unclosed_hint(source, pos, found) {
         return Some(hint);
     }
+    // A misspelt keyword or setting: the nearest of the words expected here.
+    let words = expected
+        .iter()
+        .filter_map(|e| e.strip_prefix('`')?.strip_suffix('`'))
+        .filter(|w| w.chars().all(|c| c.is_ascii_alphanumeric() || c == '_'));
+    if found
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic())
+    {
+        if let Some(hint) = crate::diagnostics::did_you_mean(found, words) {
+            return Some(hint);
+        }
+    }
     if expected.contains(&"an operator") && found.starts_with(|c: char| c.is_ascii_digit()) {
         return Some(
             "two values in a row: separate schedule entries with `,` and statements with a newline or `;`"
