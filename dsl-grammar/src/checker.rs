@@ -665,12 +665,12 @@ impl<'a> Checker<'a> {
                             .with_secondary(r(a.span), format!("this is in {da}"))
                             .with_secondary(r(b.span), format!("this is in {db}"))
                             .with_hint(
-                                bare_factor_hint(b, db, da)
-                                    .or_else(|| bare_factor_hint(a, da, db))
-                                    .unwrap_or_else(|| {
-                                        "both sides of `+` and `-` must have the same dimension"
-                                            .to_string()
-                                    }),
+                                // Only the added term's number: the left side is usually
+                                // the one whose dimension is meant.
+                                bare_factor_hint(b, db, da).unwrap_or_else(|| {
+                                    "both sides of `+` and `-` must have the same dimension"
+                                        .to_string()
+                                }),
                             ),
                     );
                 }
@@ -679,7 +679,10 @@ impl<'a> Checker<'a> {
                 } else {
                     ir::BinOp::Sub
                 };
-                (irop, da.join(db))
+                // After a mismatch the sum has no dimension to trust: unknown, so that the
+                // rest of a chain `a + b + c + ...` does not repeat the diagnostic.
+                let dim = if da.fits(db) { da.join(db) } else { Dim::Any };
+                (irop, dim)
             }
             ast::BinOp::Mul => (ir::BinOp::Mul, da.times(db)),
             ast::BinOp::Div => {

@@ -232,6 +232,11 @@ fn width(text: &str) -> usize {
     text.chars().map(|c| if c == '\t' { 4 } else { 1 }).sum()
 }
 
+/// Source lines wider than this are shown as a window of this many columns.
+const MAX_SHOWN_WIDTH: usize = 200;
+/// How many columns of a long line are shown before its first marker.
+const WINDOW_LEAD: usize = 40;
+
 fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index: &LineIndex) {
     let start = clamp_to_char(source, d.span.start);
     let end = clamp_to_char(source, d.span.end.max(start));
@@ -265,7 +270,28 @@ fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index:
     // first definition of a duplicate, the previous breakpoint) comes above it. The sort is
     // stable, so on one line the primary marker stays first.
     snippets.sort_by_key(|&(ln, ..)| ln);
+    // A line too long to read is shown as a window that starts a little before its first
+    // marker: (first shown column, whether columns are cut off on the left, on the right).
+    let window = |ln: usize| -> (usize, bool, bool) {
+        let t = line_text(source, index, ln);
+        let total = width(t);
+        if total <= MAX_SHOWN_WIDTH {
+            return (0, false, false);
+        }
+        let ls = index.starts[ln];
+        let first = snippets
+            .iter()
+            .filter(|sn| sn.0 == ln)
+            .map(|sn| width(&source[ls..sn.1.max(ls)]))
+            .min()
+            .unwrap_or(0);
+        let from = first
+            .saturating_sub(WINDOW_LEAD)
+            .min(total - MAX_SHOWN_WIDTH);
+        (from, from > 0, from + MAX_SHOWN_WIDTH < total)
+    };
     for (i, &(ln, s, e, mark, label)) in snippets.iter().enumerate() {
+        let (from, cut_left, cut_right) = window(ln);
         let previous = i.checked_sub(1).map(|p| snippets[p].0);
         if previous == Some(ln) {
             // Same line as the previous snippet: only the marker line.
@@ -275,7 +301,21 @@ fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index:
                 out.push_str("...\n");
             }
             let t = line_text(source, index, ln);
-            out.push_str(&format!("{:>gutter$} | {}\n", ln + 1, shown_line(t)));
+            let shown: String = shown_line(t)
+                .chars()
+                .skip(from)
+                .take(if cut_left || cut_right {
+                    MAX_SHOWN_WIDTH
+                } else {
+                    usize::MAX
+                })
+                .collect();
+            out.push_str(&format!(
+                "{:>gutter$} | {}{shown}{}\n",
+                ln + 1,
+                if cut_left { "…" } else { "" },
+                if cut_right { "…" } else { "" }
+            ));
         }
         let ls = index.starts[ln];
         let t = line_text(source, index, ln);
@@ -283,6 +323,15 @@ fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index:
         let line_end = ls + t.len();
         let until = e.min(line_end).max(s);
         let n = width(&source[s..until]).max(1);
+        // Clipped to the shown window (the ellipsis on the left takes one column).
+        let (before, n) = if cut_left || cut_right {
+            let last = from + MAX_SHOWN_WIDTH;
+            let lo = before.clamp(from, last);
+            let hi = (before + n).clamp(from, last);
+            (lo - from + usize::from(cut_left), (hi - lo).max(1))
+        } else {
+            (before, n)
+        };
         let mut marker = format!(
             "{pad} | {}{}",
             " ".repeat(before),
