@@ -2212,6 +2212,38 @@ impl<'a> Checker<'a> {
             );
             return None;
         }
+        // Where the term is fully true: a core beyond the universe leaves the term at a
+        // fraction of its height everywhere it is used, the mark of range values written on the
+        // universe (`shoulder_right(2, 30)` on [-3, 3]).
+        let core = match m {
+            ir::Membership::Triangle { b, .. } => (b, b),
+            ir::Membership::Trapezoid { b, c, .. } => (b, c),
+            ir::Membership::Gaussian { mean, .. } => (mean, mean),
+            ir::Membership::ShoulderLeft { a, .. } => (f64::NEG_INFINITY, a),
+            ir::Membership::ShoulderRight { b, .. } => (b, f64::INFINITY),
+        };
+        if core.1 < universe[0] || core.0 > universe[1] {
+            let at = if core.0 > universe[1] { core.0 } else { core.1 };
+            self.err(
+                Diagnostic::new(
+                    r(td.span),
+                    format!(
+                        "term `{}` is nowhere fully true inside the universe",
+                        td.name.name
+                    ),
+                )
+                .with_label(format!(
+                    "its membership reaches 1 only at {}, outside [{}, {}]",
+                    show(at),
+                    show(universe[0]),
+                    show(universe[1])
+                ))
+                .with_hint(
+                    "membership parameters are on the normalised universe, not the physical range",
+                ),
+            );
+            return None;
+        }
         Some(m)
     }
 
