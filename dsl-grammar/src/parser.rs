@@ -1296,21 +1296,33 @@ impl Builder<'_> {
         }
     }
 
-    fn string(&self, p: &Pair<Rule>) -> Str {
-        let raw = p
-            .clone()
-            .into_inner()
-            .next()
+    fn string(&mut self, p: &Pair<Rule>) -> Str {
+        let inner = p.clone().into_inner().next();
+        let raw = inner
+            .as_ref()
             .map(|i| i.as_str().to_string())
             .unwrap_or_default();
+        let start = inner.as_ref().map_or(0, |i| i.as_span().start());
         let mut text = String::new();
-        let mut chars = raw.chars();
-        while let Some(c) = chars.next() {
+        let mut chars = raw.char_indices();
+        while let Some((_, c)) = chars.next() {
             if c == '\\' {
                 match chars.next() {
-                    Some('n') => text.push('\n'),
-                    Some('t') => text.push('\t'),
-                    Some(other) => text.push(other),
+                    Some((_, 'n')) => text.push('\n'),
+                    Some((_, 't')) => text.push('\t'),
+                    Some((_, q @ ('"' | '\\'))) => text.push(q),
+                    Some((at, other)) => {
+                        let from = self.map.source_offset(start + at - 1);
+                        self.errors.push(
+                            Diagnostic::new(
+                                from..from + 1 + other.len_utf8(),
+                                format!("unknown escape `\\{other}` in a string"),
+                            )
+                            .with_label("not an escape")
+                            .with_hint("strings know `\\\"`, `\\\\`, `\\n` and `\\t`; write `\\\\` for a backslash"),
+                        );
+                        text.push(other);
+                    }
                     None => {}
                 }
             } else {
