@@ -763,6 +763,7 @@ impl Builder<'_> {
         let hi = self.expr(inner.next().expect("hi"));
         let unit = inner
             .next()
+            .and_then(|end| end.into_inner().next())
             .and_then(|u| u.into_inner().next())
             .map(|u| self.unit(&u));
         RangeLit { lo, hi, unit, span }
