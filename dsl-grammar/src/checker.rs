@@ -218,26 +218,34 @@ impl<'a> Checker<'a> {
         for item in &file.items {
             match item {
                 ast::Item::Vehicle(b) => {
-                    self.single(&mut vehicle, b, b.span, "vehicle", "`vehicle` block")
+                    self.single(&mut vehicle, b, b.span, |_| "vehicle", "`vehicle` block")
                 }
-                ast::Item::Reference(x) => {
-                    self.single(&mut reference, x, x.span, "reference", "`reference` block")
-                }
+                ast::Item::Reference(x) => self.single(
+                    &mut reference,
+                    x,
+                    x.span,
+                    |_| "reference",
+                    "`reference` block",
+                ),
                 ast::Item::Estimate(x) => {
-                    self.single(&mut estimate, x, x.span, "estimate", "`estimate`")
+                    self.single(&mut estimate, x, x.span, |_| "estimate", "`estimate`")
                 }
                 ast::Item::Allocate(x) => {
-                    self.single(&mut allocate, x, x.span, "allocate", "`allocate` block")
+                    self.single(&mut allocate, x, x.span, |_| "allocate", "`allocate` block")
                 }
                 ast::Item::Controller(x) => match x.stage.name.as_str() {
-                    "speed" => {
-                        self.single(&mut speed, x, x.span, x.kind.keyword(), "speed controller")
-                    }
+                    "speed" => self.single(
+                        &mut speed,
+                        x,
+                        x.span,
+                        |c| c.kind.keyword(),
+                        "speed controller",
+                    ),
                     "yaw_moment" => self.single(
                         &mut yaw,
                         x,
                         x.span,
-                        x.kind.keyword(),
+                        |c| c.kind.keyword(),
                         "yaw-moment controller",
                     ),
                     other => {
@@ -408,20 +416,21 @@ impl<'a> Checker<'a> {
         })
     }
 
-    /// Record an item a strategy has at most once; `keyword` starts the item's text.
+    /// Record an item a strategy has at most once; `keyword` gives the word that starts an
+    /// item's text (the first and the repeat may differ: `pid` and `fuzzy_pid`).
     fn single<T>(
         &mut self,
         slot: &mut Option<(&'a T, Span)>,
         x: &'a T,
         span: Span,
-        keyword: &str,
+        keyword: impl Fn(&T) -> &'static str,
         what: &str,
     ) {
-        if let Some((_, first)) = slot {
+        if let Some((first_item, first)) = slot {
             self.err(
-                Diagnostic::new(head(span, keyword), format!("duplicate {what}"))
+                Diagnostic::new(head(span, keyword(x)), format!("duplicate {what}"))
                     .with_label("defined again here")
-                    .with_secondary(head(*first, keyword), "first defined here")
+                    .with_secondary(head(*first, keyword(first_item)), "first defined here")
                     .with_hint(format!("a strategy has at most one {what}; merge them")),
             );
         } else {
@@ -2986,9 +2995,12 @@ impl<'a> Checker<'a> {
                 ast::AllocItemKind::DemandWeight(v) => demand_weight = self.demand_weight(v),
                 ast::AllocItemKind::Xi(x) => {
                     let before = self.errors.len();
-                    let (e, _) = self.expr(x, Stage::Allocation);
+                    let (e, d) = self.expr(x, Stage::Allocation);
                     // The placeholder value of a failed expression is not the user's.
                     let failed = self.errors.len() > before;
+                    if !failed {
+                        self.expect_dim(x, d, Dim::NONE, "`xi`");
+                    }
                     // A schedule read as it is must stay positive at every breakpoint.
                     let scheduled = match &e {
                         Expr::Schedule {
@@ -3134,8 +3146,14 @@ impl<'a> Checker<'a> {
                     );
                     return None;
                 }
-                let a = self.expr(&xs[0], Stage::Allocation).0;
-                let b = self.expr(&xs[1], Stage::Allocation).0;
+                // Weights of residuals already in their own units: pure numbers.
+                let weight = |c: &mut Checker<'a>, x: &'a ast::Expr| {
+                    let (e, d) = c.expr(x, Stage::Allocation);
+                    c.expect_dim(x, d, Dim::NONE, "a demand weight");
+                    e
+                };
+                let a = weight(self, &xs[0]);
+                let b = weight(self, &xs[1]);
                 Some([a, b])
             }
             ast::Value::Scalar(x) => {
