@@ -716,7 +716,7 @@ impl<'a> Checker<'a> {
                     (Dim::Any | Dim::Bare, _) => da,
                     (d, _) if d == Dim::NONE => Dim::NONE,
                     (d, Some(n)) if n.fract() == 0.0 && n.abs() <= 20.0 => d.powi(n as i32),
-                    (d, Some(0.5)) => d.sqrt(),
+                    (d, Some(0.5)) => self.checked_sqrt(d, span),
                     (d, _) => {
                         self.err(
                             Diagnostic::new(r(span), format!("cannot raise {d} to this power"))
@@ -924,7 +924,7 @@ impl<'a> Checker<'a> {
                                 ),
                         );
                     }
-                    dims[0].sqrt()
+                    self.checked_sqrt(dims[0], args[0].span)
                 }
                 Func::Atan | Func::Sin | Func::Cos | Func::Tan | Func::Exp => {
                     if !dims[0].is_dimensionless() {
@@ -2534,6 +2534,20 @@ impl<'a> Checker<'a> {
                 )),
             );
         }
+    }
+
+    /// The square root's dimension, or a diagnostic where it has none in whole powers
+    /// (`sqrt(vx)`: m^0.5/s^0.5).
+    fn checked_sqrt(&mut self, d: Dim, span: Span) -> Dim {
+        let root = d.sqrt();
+        if d.is_known() && !root.is_known() {
+            self.err(
+                Diagnostic::new(r(span), format!("the square root of {d} has no dimension"))
+                    .with_label("an odd power of kg, m or s under the root")
+                    .with_hint("take the root of a squared quantity, or divide by a reference quantity first"),
+            );
+        }
+        root
     }
 
     fn missing_row_colon(&mut self, label: &ast::Ident, read_as: &str) {
