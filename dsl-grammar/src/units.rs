@@ -11,8 +11,9 @@
 use std::fmt;
 
 /// Exponents of (kg, m, s); or a bare number's "SI, whatever fits"; or "any" where the
-/// dimension cannot be known (after an error already reported), which fits everything so that
-/// one mistake gives one diagnostic.
+/// dimension is not known: after an error already reported (so that one mistake gives one
+/// diagnostic), or a call of a schedule whose values are bare, which stands for whatever its
+/// place needs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Dim {
     Known([i8; 3]),
@@ -127,33 +128,20 @@ impl fmt::Display for Dim {
         if let Some(n) = named {
             return f.write_str(n);
         }
-        let mut num = Vec::new();
-        let mut den = Vec::new();
-        for (name, x) in ["kg", "m", "s"].iter().zip(e) {
-            match x {
-                0 => {}
-                1 => num.push(name.to_string()),
-                x if x > 0 => num.push(format!("{name}^{x}")),
-                -1 => den.push(name.to_string()),
-                x => den.push(format!("{name}^{}", -x)),
-            }
-        }
-        let num = if num.is_empty() {
-            "1".to_string()
-        } else {
-            num.join("*")
-        };
-        if den.is_empty() {
-            f.write_str(&num)
-        } else {
-            write!(f, "{num}/{}", den.join("/"))
-        }
+        f.write_str(&compose(e, Some("1")))
     }
 }
 
 /// A dimension written as the language's unit text (`s^2/m`, `kg*m^2`, `m^-1`), or `None` for
 /// a pure number.
 pub fn unit_text(exponents: [i8; 3]) -> Option<String> {
+    (exponents != [0, 0, 0]).then(|| compose(exponents, None))
+}
+
+/// `kg*m^2/s`: the positive powers joined by `*`, then each negative one after a `/`. With no
+/// positive power the text starts with `numerator` (`1/s`), or without one with the first
+/// negative power itself (`s^-1`, which a unit may be written as).
+fn compose(exponents: [i8; 3], numerator: Option<&str>) -> String {
     let factor = |name: &str, x: i8| {
         if x == 1 {
             name.to_string()
@@ -161,34 +149,25 @@ pub fn unit_text(exponents: [i8; 3]) -> Option<String> {
             format!("{name}^{x}")
         }
     };
-    let names = ["kg", "m", "s"];
-    let up: Vec<String> = names
-        .iter()
-        .zip(exponents)
+    let powers = || ["kg", "m", "s"].into_iter().zip(exponents);
+    let up: Vec<String> = powers()
         .filter(|(_, x)| *x > 0)
         .map(|(n, x)| factor(n, x))
         .collect();
-    let down: Vec<(&str, i8)> = names
-        .iter()
-        .zip(exponents)
-        .filter(|(_, x)| *x < 0)
-        .map(|(n, x)| (*n, x))
-        .collect();
-    if up.is_empty() {
-        let ((first, x), rest) = down.split_first()?;
-        let mut text = factor(first, *x);
-        for (n, x) in rest {
-            text.push('/');
-            text.push_str(&factor(n, -x));
-        }
-        return Some(text);
-    }
-    let mut text = up.join("*");
+    let mut down = powers().filter(|(_, x)| *x < 0);
+    let mut text = match (up.is_empty(), numerator) {
+        (false, _) => up.join("*"),
+        (true, Some(one)) => one.to_string(),
+        (true, None) => match down.next() {
+            Some((n, x)) => factor(n, x),
+            None => String::new(),
+        },
+    };
     for (n, x) in down {
         text.push('/');
         text.push_str(&factor(n, -x));
     }
-    Some(text)
+    text
 }
 
 /// Every unit name the language knows (the grammar's `unit_name`).
