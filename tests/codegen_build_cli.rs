@@ -113,18 +113,7 @@ fn the_written_crate_builds_with_cargo() {
         out.join("Cargo.lock"),
     )
     .expect("Cargo.lock copied");
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let output = Command::new(cargo)
-        .args(["build", "--offline", "--quiet", "--manifest-path"])
-        .arg(out.join("Cargo.toml"))
-        .env("CARGO_TARGET_DIR", scratch.path().join("target"))
-        .output()
-        .expect("cargo runs");
-    assert!(
-        output.status.success(),
-        "cargo build of the generated crate failed:\n{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    cargo(&["build"], &out, &scratch.path().join("target"));
     // Cargo rewrote the lock for the crate's own graph: the runtime without `std`, so none of
     // the crates only `std` pulls in (the clarabel solver, plotting, serde).
     let lock = std::fs::read_to_string(out.join("Cargo.lock")).expect("Cargo.lock");
@@ -135,6 +124,55 @@ fn the_written_crate_builds_with_cargo() {
             "the generated crate pulls in {std_only}: {lock}"
         );
     }
+}
+
+/// `cargo SUBCOMMAND --offline --quiet` on the crate in `out` with its own target directory;
+/// fails the test with cargo's errors unless it succeeds.
+fn cargo(subcommand: &[&str], out: &Path, target: &Path) {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let output = Command::new(cargo)
+        .args(subcommand)
+        .args(["--offline", "--quiet", "--manifest-path"])
+        .arg(out.join("Cargo.toml"))
+        .env("CARGO_TARGET_DIR", target)
+        .output()
+        .expect("cargo runs");
+    assert!(
+        output.status.success(),
+        "cargo {subcommand:?} of the generated crate failed:\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
+/// Every strategy the checker accepts compiles, including a centroid at the largest
+/// resolution it allows: the compiler computes that table (25,000 blocks) in its constant
+/// evaluation, long enough for its lint against endless loops to stop the build unless the
+/// generated code allows it.
+#[test]
+fn a_centroid_table_at_the_largest_resolution_compiles() {
+    let scratch = scratch();
+    let source = std::fs::read_to_string(adaptive()).expect("adaptive.yaw");
+    let most = yawc_dsl::ir::MAX_CENTROID_RESOLUTION;
+    let line = "defuzzifier centroid resolution 100\n";
+    assert_eq!(source.matches(line).count(), 1, "the K system's resolution");
+    let file = scratch.path().join("fine.yaw");
+    let fine = source.replace(line, &format!("defuzzifier centroid resolution {most}\n"));
+    std::fs::write(&file, fine).expect("strategy written");
+    let out = scratch.path().join("fine");
+    let (code, _, stderr) = yawc_build(&file, &out, &[]);
+    assert_eq!(code, 0, "{stderr}");
+    let lib = std::fs::read_to_string(out.join("src/lib.rs")).expect("lib.rs");
+    let blocks = yawc_runtime::kernels::fuzzy::centroid_blocks(most);
+    assert!(
+        lib.contains(&format!("CentroidTable<{blocks}, 3, 7>")),
+        "{lib}"
+    );
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("Cargo.lock"),
+        out.join("Cargo.lock"),
+    )
+    .expect("Cargo.lock copied");
+    cargo(&["check"], &out, &scratch.path().join("target"));
 }
 
 #[test]

@@ -668,7 +668,10 @@ fn centroid_items(
             let doc = format!(
                 " Centroid table of the output universe [{}, {}] with terms {names} \
                  ({resolution} samples, midpoint rule), computed at compile time. Shared by \
-                 every system with this output partition.",
+                 every system with this output partition. Tens of thousands of samples take \
+                 the compiler's constant evaluation long enough for its lint against endless \
+                 loops to stop the build, so that lint is allowed here: the evaluation is \
+                 bounded by the resolution.",
                 output.universe[0], output.universe[1]
             );
             let values = terms.iter().map(membership_const);
@@ -679,6 +682,7 @@ fn centroid_items(
                 ident: ident.clone(),
                 tokens: quote! {
                     #[doc = #doc]
+                    #[allow(long_running_const_eval)]
                     const #ident: #table_type = CentroidTable::new(&[#(#values),*], #universe, #resolution);
                 },
             });

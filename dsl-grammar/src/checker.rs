@@ -1924,9 +1924,10 @@ impl<'a> Checker<'a> {
                             if let Some(e) = &d.resolution {
                                 if let Some((v, _)) = self.constant(e, Dim::NONE, "the resolution")
                                 {
-                                    if v.fract() != 0.0 || !(2.0..=100_000.0).contains(&v) {
+                                    let most = ir::MAX_CENTROID_RESOLUTION;
+                                    if v.fract() != 0.0 || !(2.0..=f64::from(most)).contains(&v) {
                                         self.err(
-                                            Diagnostic::new(r(e.span), "resolution must be a whole number from 2 to 100000")
+                                            Diagnostic::new(r(e.span), format!("resolution must be a whole number from 2 to {most}"))
                                                 .with_label(format!("this is {}", show(v)))
                                                 .with_hint("fuzzylite's default is 100 samples"),
                                         );

@@ -265,9 +265,13 @@ pub enum Aggregation {
     Max,
 }
 
+/// The most samples a centroid may take: the checker refuses a larger `resolution`.
+pub const MAX_CENTROID_RESOLUTION: u32 = 100_000;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Defuzzifier {
-    /// Midpoint rule over `resolution` samples of the output universe (default 100).
+    /// Midpoint rule over `resolution` samples of the output universe (default 100, 2 to
+    /// [`MAX_CENTROID_RESOLUTION`]).
     Centroid { resolution: u32 },
     /// Σ wᵢ cᵢ / Σ wᵢ over fired rules, cᵢ = [`Membership::centre`] of the consequent term.
     WeightedAverage,
