@@ -242,3 +242,48 @@ fn an_endless_file_is_too_large_not_read_whole() {
         );
     }
 }
+
+/// A write that fails part-way leaves the file as it was: the formatted text is written beside
+/// it and renamed over it, so a file-size limit (as a full disk) stops the new text, not the
+/// old one. Its permissions and a symbolic link to it are kept.
+#[test]
+fn fmt_replaces_a_file_whole_or_not_at_all() {
+    let scratch = scratch();
+    let dir = scratch.path();
+    let mut messy = String::from("strategy big \"\"\n");
+    for i in 0..1000 {
+        messy.push_str(&format!("let a{i}=1\n"));
+    }
+    assert!(messy.len() > 8 * 1024, "longer than the limit below");
+    let file = write(dir, "big.yaw", messy.as_bytes());
+    // `ulimit -f` counts blocks of 1024 bytes in POSIX shells.
+    let out = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -f 8 && exec {} fmt \"$0\"",
+            env!("CARGO_BIN_EXE_yawc")
+        ))
+        .arg(&file)
+        .output()
+        .expect("sh runs");
+    assert_ne!(out.status.code(), Some(0), "the limit stops the write");
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), messy);
+
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let small = write(dir, "small.yaw", b"strategy s \"\"\nlet  a = 1\n");
+        std::fs::set_permissions(&small, std::fs::Permissions::from_mode(0o640)).unwrap();
+        let link = dir.join("link.yaw");
+        std::os::unix::fs::symlink(&small, &link).unwrap();
+        let out = yawc(&["fmt", &link.to_string_lossy()]);
+        assert_eq!(out.status.code(), Some(0));
+        assert_eq!(
+            std::fs::read_to_string(&small).unwrap(),
+            "strategy s \"\"\n\nlet a = 1\n"
+        );
+        assert!(std::fs::symlink_metadata(&link).unwrap().is_symlink());
+        let mode = std::fs::metadata(&small).unwrap().permissions().mode();
+        assert_eq!(mode & 0o777, 0o640);
+    }
+}

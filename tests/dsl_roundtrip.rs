@@ -77,6 +77,56 @@ fn comments_survive_formatting_in_place() {
     );
 }
 
+/// A trailing comment joins its line's code, but never a line that already has a comment: two
+/// comments from two source lines stay two comments.
+#[test]
+fn comments_from_different_lines_stay_apart() {
+    for (source, expected) in [
+        (
+            "strategy m \"\"\nlet a = 1 + # first part\n    2       # second part\n",
+            "strategy m \"\"\n\nlet a = 1 + 2  # first part\n# second part\n",
+        ),
+        (
+            "strategy m \"\"\nlet a = 1 # one\n# own\n+ 2 # two\n",
+            "strategy m \"\"\n\nlet a = 1 + 2  # one\n# own\n# two\n",
+        ),
+        (
+            "strategy m \"\"\nschedule B1(mu) # name\n \"weight\" { # brace\n 0.2 => 1,\n 0.7 => 2,\n}\n",
+            "strategy m \"\"\n\nschedule B1(mu) \"weight\" {  # name\n    # brace\n    0.2 => 1,\n    0.7 => 2,\n}\n",
+        ),
+    ] {
+        let formatted = yawc_dsl::format(source).expect("parses");
+        assert_eq!(formatted, expected);
+        assert_eq!(yawc_dsl::format(&formatted).expect("parses"), formatted);
+    }
+}
+
+/// A byte-order mark at the start (some Windows editors write one) is kept, as CRLF is.
+#[test]
+fn a_byte_order_mark_is_kept() {
+    let path = format!("{}/strategies/ordinary.yaw", env!("CARGO_MANIFEST_DIR"));
+    let canonical = std::fs::read_to_string(path).expect("ordinary.yaw");
+    let marked = format!("\u{feff}{canonical}");
+    assert_eq!(yawc_dsl::format(&marked).expect("parses"), marked);
+    let messy = marked.replacen("mass         1411 kg", "mass 1411 kg", 1);
+    assert_eq!(yawc_dsl::format(&messy).expect("parses"), marked);
+}
+
+/// A file the parser reads but whose canonical layout would be longer than it reads (the
+/// layout adds spaces and blank lines) is refused, not formatted into a file no command can
+/// open again.
+#[test]
+fn a_layout_longer_than_the_size_limit_is_refused() {
+    let line = "let a=1\n";
+    let count = yawc_dsl::MAX_SOURCE_BYTES * 4 / 5 / line.len();
+    let source = format!("strategy big \"\"\n{}", line.repeat(count));
+    assert!(source.len() <= yawc_dsl::MAX_SOURCE_BYTES);
+    assert!(yawc_dsl::parse(&source).is_ok());
+    let refused = yawc_dsl::format(&source).expect_err("too long when laid out");
+    let text = refused.render("big.yaw", &source);
+    assert!(text.contains("formatted file too large"), "{text}");
+}
+
 #[test]
 fn a_crlf_file_keeps_its_line_endings() {
     let path = format!("{}/strategies/adaptive.yaw", env!("CARGO_MANIFEST_DIR"));

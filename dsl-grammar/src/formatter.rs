@@ -21,6 +21,7 @@ pub fn format(file: &File, source: &str) -> String {
         out: Vec::new(),
         last_end: 0,
         force_blank: false,
+        commented: None,
     };
     p.file(file);
     p.flush_comments(usize::MAX, 0);
@@ -86,6 +87,10 @@ struct Printer<'s> {
     last_end: usize,
     /// The next line starts a new top-level item: put exactly one blank line before it.
     force_blank: bool,
+    /// The index in `out` of the last line that holds a comment (a comment line, or a code
+    /// line with a trailing comment): a second trailing comment starts a line of its own
+    /// rather than joining the first.
+    commented: Option<usize>,
 }
 
 impl Printer<'_> {
@@ -123,14 +128,16 @@ impl Printer<'_> {
             let (cpos, cend, own) = (c.pos, c.end, c.own_line);
             let text = c.text.clone();
             self.next += 1;
+            let last = self.out.len().checked_sub(1);
             let has_code_line = self.out.last().is_some_and(|l| !l.is_empty());
-            if !own && has_code_line {
-                let last = self.out.last_mut().expect("a line");
-                last.push_str("  ");
-                last.push_str(&text);
-            } else {
-                self.push(format!("{}{}", INDENT.repeat(indent), text), cpos);
+            match self.out.last_mut() {
+                Some(line) if !own && has_code_line && self.commented != last => {
+                    line.push_str("  ");
+                    line.push_str(&text);
+                }
+                _ => self.push(format!("{}{}", INDENT.repeat(indent), text), cpos),
             }
+            self.commented = self.out.len().checked_sub(1);
             self.last_end = self.last_end.max(cend);
         }
     }

@@ -87,18 +87,40 @@ pub fn compile(source: &str) -> Result<ir::Strategy, Diagnostics> {
 /// The canonical layout of a syntactically valid file (comments kept, tables aligned).
 ///
 /// Line endings follow the file's first line, as rustfmt's default does: a file written with
-/// CRLF (an editor on Windows) stays CRLF, every other file gets LF.
+/// CRLF (an editor on Windows) stays CRLF, every other file gets LF. A byte-order mark at the
+/// start is kept. A layout longer than [`MAX_SOURCE_BYTES`] is refused (the alignment can
+/// lengthen a file), since no later [`parse`] would read it.
 pub fn format(source: &str) -> Result<String, Diagnostics> {
     let file = parse(source)?;
     let formatted = formatter::format(&file, source);
     let crlf = source
         .find('\n')
         .is_some_and(|end| source[..end].ends_with('\r'));
-    Ok(if crlf {
+    let formatted = if crlf {
         formatted.replace('\n', "\r\n")
     } else {
         formatted
-    })
+    };
+    const BOM: char = '\u{feff}';
+    let formatted = if source.starts_with(BOM) {
+        format!("{BOM}{formatted}")
+    } else {
+        formatted
+    };
+    if formatted.len() > MAX_SOURCE_BYTES {
+        return Err(Diagnostics::single(
+            Diagnostic::new(0..0, "formatted file too large")
+                .with_label(format!(
+                    "{} bytes in the canonical layout, {} as written",
+                    formatted.len(),
+                    source.len()
+                ))
+                .with_hint(format!(
+                    "a strategy file is at most {MAX_SOURCE_BYTES} bytes; the file is left as it is"
+                )),
+        ));
+    }
+    Ok(formatted)
 }
 
 /// The bytes of the file at `path`, but no more than one past [`MAX_SOURCE_BYTES`]: a file

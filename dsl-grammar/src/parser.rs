@@ -1435,7 +1435,7 @@ mod tests {
         let marked = format!("\u{feff}{plain}");
         assert_eq!(
             crate::format(&marked).unwrap(),
-            crate::format(plain).unwrap()
+            format!("\u{feff}{}", crate::format(plain).unwrap())
         );
         let f = parse(&marked).unwrap();
         let Item::Let(l) = &f.items[0] else { panic!() };

@@ -2,7 +2,8 @@
 //!
 //! Without `--check` each file is rewritten in place when its layout differs (and left
 //! untouched otherwise). With `--check` nothing is written; every file whose layout differs is
-//! named on stderr. Exit codes: 0 all canonical (or rewritten), 1 a file differs under
+//! named on stderr. A file is replaced whole (a new file renamed over it), so a write that
+//! fails leaves it as it was. Exit codes: 0 all canonical (or rewritten), 1 a file differs under
 //! `--check`, has a syntax error or cannot be read or written, 2 a usage error (clap's).
 
 use std::path::{Path, PathBuf};
@@ -51,11 +52,36 @@ fn format_one(path: &Path, check: bool) -> bool {
         super::say!("{name}: not in canonical layout (run `yawc fmt {name}`)");
         return false;
     }
-    match std::fs::write(path, formatted) {
+    match replace(path, &formatted) {
         Ok(()) => true,
         Err(e) => {
-            super::say!("error: cannot write {name}: {e}");
+            super::say!("error: cannot write {name}: {e}; the file is left as it was");
             false
         }
     }
+}
+
+/// Replaces the text of the file at `path` so that a write that fails part-way (a full disk,
+/// a file-size limit) leaves the old text whole: the new text goes to a temporary file beside
+/// the file (beside a symbolic link's target), gets the file's permissions, and is renamed
+/// over it. A file that cannot be opened for writing is refused as an in-place write would
+/// refuse it; where no file can be created beside it (a directory that is not writable), it
+/// is rewritten in place.
+fn replace(path: &Path, text: &str) -> std::io::Result<()> {
+    use std::io::Write;
+    let target = std::fs::canonicalize(path)?;
+    drop(std::fs::OpenOptions::new().write(true).open(&target)?);
+    let permissions = std::fs::metadata(&target)?.permissions();
+    let beside = target.parent().unwrap_or(Path::new("."));
+    let Ok(mut temporary) = tempfile::Builder::new()
+        .prefix(".yawc-fmt-")
+        .tempfile_in(beside)
+    else {
+        return std::fs::write(&target, text);
+    };
+    temporary.write_all(text.as_bytes())?;
+    temporary.as_file().sync_all()?;
+    std::fs::set_permissions(temporary.path(), permissions)?;
+    temporary.persist(&target).map_err(|e| e.error)?;
+    Ok(())
 }
