@@ -157,17 +157,18 @@ fn generated_and_interpreted_reports_are_identical() {
         String::from_utf8_lossy(&run.stdout).into_owned()
     };
     let stdout = run("generated", generated);
-    // The strategies as written (8 main runs, adaptive in the ablation table, both in the speed
-    // and μ rows, ordinary in every K-range row and adaptive in the one at its own range, both
+    // The strategies as written (8 main runs, both in the speed and μ rows, ordinary in every K-range row and adaptive in the one at its own range, both
     // at gain × 1 and at their own cornering stiffnesses, ordinary at its own design μ, both
     // again with the other driver on every scenario) have compiled controllers; the other
-    // variants run through the interpreter.
+    // variants run through the interpreter. No ablation variant is given, so no ablation runs.
     assert!(
-        stdout.contains("(105 runs, 63 through generated controllers;"),
+        stdout.contains("(102 runs, 60 through generated controllers;"),
         "{stdout}"
     );
-    assert!(run("interp", interp).contains("(105 runs, 0 through generated controllers;"));
+    assert!(run("interp", interp).contains("(102 runs, 0 through generated controllers;"));
     let md = std::fs::read_to_string(generated.join("report.md")).expect("report.md written");
+    assert!(!md.contains("## Ablation"), "{md}");
+    assert!(!md.contains("ablation variants does better"), "{md}");
     assert!(
         md.contains("(`strategies/adaptive.yaw`, generated controller)"),
         "{md}"
@@ -240,4 +241,52 @@ fn a_strategy_given_twice_gets_a_row_of_its_own() {
     // rather than counting "0 of 0".
     assert!(report.contains("| none apply |"), "{report}");
     assert!(!report.contains("0 of 0"), "{report}");
+}
+
+/// A report of strategies named on the command line says only what it has: with one strategy
+/// no percentages, no orderings said to hold and no interpreter runs to explain; `--ablation`
+/// gives it an ablation table; and every plot it writes is linked.
+#[test]
+fn a_report_of_named_files_says_only_what_it_has() {
+    let scratch = scratch();
+    let out = scratch.path().display().to_string();
+    let (adaptive, variant) = (
+        strategy("adaptive.yaw"),
+        strategy("ablation/no-correction.yaw"),
+    );
+    let run = yawc(&["report", &adaptive, "--ablation", &variant, "--out", &out]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    // Four main runs, adaptive and the variant on the three ablation scenarios, and adaptive
+    // with the other driver on the four scenarios: all compiled in.
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        stdout.contains("(14 runs, 14 through generated controllers;"),
+        "{stdout}"
+    );
+    let md = std::fs::read_to_string(scratch.path().join("report.md")).expect("report.md");
+    assert!(
+        md.contains("all 14 runs use the controllers generated"),
+        "{md}"
+    );
+    assert!(md.contains("## Ablation"), "{md}");
+    assert!(md.contains("None applies to this report"), "{md}");
+    assert!(!md.contains("The percentages below"), "{md}");
+    assert!(
+        md.contains("## Sensitivity\n\n### The driver's preview direction"),
+        "{md}"
+    );
+    let mut plots = 0;
+    for scenario in ["dlc-mu-split", "dlc-joint", "split-mu-braking", "dlc-dry"] {
+        for entry in std::fs::read_dir(scratch.path().join(scenario)).expect("plots") {
+            let name = entry.expect("entry").file_name();
+            let link = format!("({scenario}/{})", name.to_string_lossy());
+            assert!(md.contains(&link), "{link} is not linked");
+            plots += 1;
+        }
+    }
+    assert_eq!(plots, 24);
 }

@@ -443,7 +443,10 @@ pub fn write_report(
             });
         }
     }
-    for name in ABLATION_SCENARIOS {
+    // The ablation table's runs: adaptive and its variants, adaptive first (none without
+    // either: the table compares the variants with adaptive).
+    let ablated = adaptive.is_some() && !input.ablations.is_empty();
+    for name in ABLATION_SCENARIOS.iter().filter(|_| ablated) {
         let scenario = sim::scenario(name, &Overrides::default())?;
         for entry in adaptive.into_iter().chain(&input.ablations) {
             plan.ablation.push(jobs.len());
@@ -662,7 +665,17 @@ pub fn write_report(
             .map(|(_, j)| peak_yaw_demand_g(&runs[*j]))
             .reduce(f64::max),
     };
-    write_header(&mut md, input, (generated_runs, jobs.len()), &regime);
+    let contents = Contents {
+        reductions: pair.len() == 2,
+        variants_in_memory: !sensitivity_cases.is_empty() || !plan.design_mu.is_empty(),
+    };
+    write_header(
+        &mut md,
+        input,
+        (generated_runs, jobs.len()),
+        &regime,
+        &contents,
+    );
     for (s, name) in SCENARIOS.iter().enumerate() {
         let rows: Vec<(&str, &Metrics)> = (0..per_scenario)
             .map(|k| {
@@ -681,7 +694,7 @@ pub fn write_report(
         write_scenario(&mut md, name, &rows, &demand, dir);
         checks.extend(orderings(name, &rows));
     }
-    if !input.ablations.is_empty() && adaptive.is_some() {
+    if ablated {
         let per = 1 + input.ablations.len();
         let labels: Vec<&str> = adaptive
             .into_iter()
@@ -698,6 +711,9 @@ pub fn write_report(
             .collect();
         write_ablation(&mut md, &labels, &sources, &table);
     }
+    // The section of the tables that vary one thing: the sensitivity cases (with ordinary
+    // and adaptive), ordinary's design μ (with ordinary) and the preview driver (always).
+    let _ = writeln!(md, "## Sensitivity\n");
     if !sensitivity_cases.is_empty() {
         write_sensitivity(&mut md, &sensitivity_cases, &plan.sensitivity, &runs);
     }
@@ -754,6 +770,14 @@ pub fn write_report(
             .get(s * (1 + input.ablations.len()) + 1 + k)
             .copied()
     };
+    let differences: Vec<&'static str> = match (ordinary, adaptive) {
+        (Some(o), Some(a)) => shared_parts(&o.strategy, &a.strategy)
+            .iter()
+            .filter(|(_, same)| !same)
+            .map(|(part, _)| *part)
+            .collect(),
+        _ => Vec::new(),
+    };
     {
         let facts = |scenario: &str, strategy: &str| {
             main_job(scenario, strategy).map(|job| RunFacts::of(&runs[job], &jobs[job].scenario))
@@ -777,6 +801,7 @@ pub fn write_report(
                 ablation: &ablation,
                 other_driver: &other_driver,
                 design: &design,
+                differences: &differences,
             },
         );
     }
@@ -794,7 +819,7 @@ pub fn write_report(
                 .filter_map(|(k, e)| Some((e.label.as_str(), metrics_of(ablation_job(s, k)?))))
                 .collect()
         };
-        write_adaptive_worse(&mut md, &main, &ablation);
+        write_adaptive_worse(&mut md, &main, &ablation, ablated);
     }
 
     let markdown = dir.join("report.md");
@@ -868,37 +893,7 @@ const NEAR_LINEAR_SIDESLIP: f64 = 2.0 * core::f64::consts::PI / 180.0;
 /// which of the vehicle model, the yaw-moment base gains, the Δk systems and the allocator's
 /// solver and bounds are the same, and whether each one's eq 5 limits read the μ estimate.
 fn held_equal(ordinary: &Strategy, adaptive: &Strategy) -> String {
-    let gains = |s: &Strategy| {
-        s.yaw_moment.as_ref().map(|y| {
-            let p = &y.pid;
-            [
-                p.kp,
-                p.ki,
-                p.kd,
-                p.integrator_limit,
-                p.derivative_filter,
-                p.output_limit,
-            ]
-        })
-    };
-    let deltas = |s: &Strategy| {
-        s.yaw_moment.as_ref().map(|y| {
-            [y.delta_kp, y.delta_ki, y.delta_kd].map(|k| k.and_then(|i| s.fuzzy.get(i)).cloned())
-        })
-    };
-    let solver = |s: &Strategy| match &s.allocation {
-        ir::Allocation::Optimal(o) => Some((o.solver, o.bounds)),
-        ir::Allocation::Equal => None,
-    };
-    let checks = [
-        ("vehicle model", ordinary.vehicle == adaptive.vehicle),
-        ("yaw-moment base gains", gains(ordinary) == gains(adaptive)),
-        ("Δk fuzzy systems", deltas(ordinary) == deltas(adaptive)),
-        (
-            "allocator solver and bounds",
-            solver(ordinary) == solver(adaptive),
-        ),
-    ];
+    let checks = shared_parts(ordinary, adaptive);
     let list = |same: bool| -> String {
         let names: Vec<&str> = checks.iter().filter(|c| c.1 == same).map(|c| c.0).collect();
         names.join(", ")
@@ -930,26 +925,94 @@ fn held_equal(ordinary: &Strategy, adaptive: &Strategy) -> String {
     text
 }
 
+/// The parts of `ordinary` and `adaptive` that [`held_equal`] compares, each with whether the
+/// two strategies have the same one: the vehicle model, the yaw-moment base gains, the Δk
+/// systems and the allocator's solver and bounds.
+fn shared_parts(ordinary: &Strategy, adaptive: &Strategy) -> [(&'static str, bool); 4] {
+    let gains = |s: &Strategy| {
+        s.yaw_moment.as_ref().map(|y| {
+            let p = &y.pid;
+            [
+                p.kp,
+                p.ki,
+                p.kd,
+                p.integrator_limit,
+                p.derivative_filter,
+                p.output_limit,
+            ]
+        })
+    };
+    let deltas = |s: &Strategy| {
+        s.yaw_moment.as_ref().map(|y| {
+            [y.delta_kp, y.delta_ki, y.delta_kd].map(|k| k.and_then(|i| s.fuzzy.get(i)).cloned())
+        })
+    };
+    let solver = |s: &Strategy| match &s.allocation {
+        ir::Allocation::Optimal(o) => Some((o.solver, o.bounds)),
+        ir::Allocation::Equal => None,
+    };
+    [
+        ("vehicle model", ordinary.vehicle == adaptive.vehicle),
+        ("yaw-moment base gains", gains(ordinary) == gains(adaptive)),
+        ("Δk fuzzy systems", deltas(ordinary) == deltas(adaptive)),
+        (
+            "allocator solver and bounds",
+            solver(ordinary) == solver(adaptive),
+        ),
+    ]
+}
+
+/// What a report has, for the header's sentences about it.
+struct Contents {
+    /// The adaptive-against-ordinary reductions (both strategies are in the report).
+    reductions: bool,
+    /// Strategies built in memory (the sensitivity and design-μ variants).
+    variants_in_memory: bool,
+}
+
 /// `(generated, total)`: how many runs used a compiled controller, out of all.
 fn write_header(
     md: &mut String,
     input: &ReportInput,
     (generated, total): (usize, usize),
     regime: &Regime,
+    contents: &Contents,
 ) {
     let _ = writeln!(
         md,
         "# yawc report: the paper's strategies on the yawc plant\n"
     );
+    // Why a run goes through the interpreter: only the reasons this report has.
+    let uncompiled = input
+        .strategies
+        .iter()
+        .chain(&input.ablations)
+        .any(|e| e.compiled.is_none());
+    let reasons: Vec<&str> = [
+        (uncompiled, "strategy texts not compiled in"),
+        (
+            contents.variants_in_memory,
+            "the variants the sensitivity and design-μ tables build in memory",
+        ),
+    ]
+    .iter()
+    .filter(|(has, _)| *has)
+    .map(|(_, reason)| *reason)
+    .collect();
     let engines = if generated == 0 {
         "each strategy runs through the IR interpreter".to_string()
+    } else if generated == total {
+        format!(
+            "all {total} runs use the controllers generated from the strategy texts and \
+             compiled into `yawc` (bit-identical to the IR interpreter)"
+        )
     } else {
         format!(
             "{generated} of the {total} runs use the controllers generated from the strategy \
              texts and compiled into `yawc` (bit-identical to the IR interpreter, which runs the \
-             other {}: strategy texts not compiled in, and the variants the sensitivity and \
-             design-μ tables build in memory)",
-            total - generated
+             other {}: {})",
+            total - generated,
+            reasons.join(", and ")
         )
     };
     let _ = writeln!(
@@ -997,8 +1060,13 @@ fn write_header(
     let _ = if regime.max_sideslip < NEAR_LINEAR_SIDESLIP {
         writeln!(
             md,
-            "The main runs stay near the linear range: {worst}{demand}. The percentages below \
-             compare small errors; the tables give the absolute values beside them.\n"
+            "The main runs stay near the linear range: {worst}{demand}.{}\n",
+            if contents.reductions {
+                " The percentages below compare small errors; the tables give the absolute \
+                 values beside them."
+            } else {
+                ""
+            }
         )
     } else {
         writeln!(md, "For scale: {worst}{demand}.\n")
@@ -1014,8 +1082,9 @@ fn write_header(
          longitudinal forces put on the body (a split-μ road makes one without any control); \
          *peak γ_des / road* is the largest yaw rate the strategy asked for over what the road \
          carries in steady cornering at that speed (`|γ_des| vx / (μ g)`, true mean μ): above \
-         1 the controller demands more than the tyres can give, and eq 5's limit holds it at \
-         {EQ5_YAW_RATE_FRACTION}; the plant's tyres peak a few per cent above μ (p_Dy1 = 1.05), \
+         1 the controller demands more than the tyres can give; eq 5's limit holds a strategy \
+         that reads the μ estimate at {EQ5_YAW_RATE_FRACTION}, and one written for a fixed μ \
+         only where the road has that μ; the plant's tyres peak a few per cent above μ (p_Dy1 = 1.05), \
          so near 1 the ratio overstates the demand a little. A dash there: a strategy without \
          yaw-moment control, which asks for no yaw rate.\n"
     );
@@ -1140,6 +1209,12 @@ fn write_scenario(
             let _ = writeln!(md, "![{name}: {title}]({file})");
         }
     }
+    if plot_dir.join(format!("{name}-overview.svg")).exists() {
+        let _ = writeln!(
+            md,
+            "\nThe plots on one page: [{name}-overview.svg]({name}/{name}-overview.svg)."
+        );
+    }
     let _ = writeln!(md);
 }
 
@@ -1251,7 +1326,6 @@ fn write_sensitivity(
     indices: &[Vec<usize>],
     runs: &[Run],
 ) {
-    let _ = writeln!(md, "## Sensitivity\n");
     let _ = writeln!(
         md,
         "Adaptive against ordinary when one thing changes. Speed and low-side μ vary the \
@@ -1319,14 +1393,28 @@ fn write_design_mu(
         ),
         None => "ordinary's are fixed".to_string(),
     };
+    let compared = match (speed_only.is_some(), adaptive.is_some()) {
+        (true, true) => {
+            " speed-only and adaptive (which uses the μ estimate) are shown for \
+                         comparison."
+        }
+        (true, false) => " speed-only is shown for comparison.",
+        (false, true) => " adaptive (which uses the μ estimate) is shown for comparison.",
+        (false, false) => "",
+    };
+    let counted = if adaptive.is_some() {
+        "the last column counts the report's expected orderings with that ordinary in place of \
+         the one as written"
+    } else {
+        "the last column is empty: the expected orderings compare ordinary with a strategy \
+         named `adaptive`, which this report does not have"
+    };
     let _ = writeln!(
         md,
         "A controller that ignores the road must assume an adhesion for its eq 5 limits; \
          {assumed}. Each row below runs ordinary with its limits at a fixed μ (eq 5's form), \
-         the strategy unchanged otherwise; speed-only and adaptive (which uses the μ \
-         estimate) are shown for comparison. Cells: μ-limited yaw-rate and sideslip RMS \
-         error, max |β| and completion; the last column counts the report's expected \
-         orderings with that ordinary in place of the one as written.\n"
+         the strategy unchanged otherwise;{compared} Cells: μ-limited yaw-rate and sideslip \
+         RMS error, max |β| and completion; {counted}.\n"
     );
     write_scenario_table_head(md, &["strategy"]);
     let mut row = |label: String, metrics: &[Metrics], held: String| {
@@ -1339,8 +1427,8 @@ fn write_design_mu(
     if let Some(m) = speed_only {
         row("speed_only".to_string(), m, String::new());
     }
-    // The design μ with the most orderings holding, and that count and the total.
-    let mut best: Option<(f64, usize, usize)> = None;
+    // Per design μ, how many of the orderings hold, and of how many.
+    let mut held_at: Vec<(f64, usize, usize)> = Vec::new();
     for (mu, metrics) in design {
         // The report's orderings with this ordinary in place of the one as written.
         let checks: Vec<Check> = SCENARIOS
@@ -1361,9 +1449,7 @@ fn write_design_mu(
             })
             .collect();
         let held = checks.iter().filter(|c| c.holds).count();
-        if best.is_none_or(|(_, most, _)| held > most) {
-            best = Some((*mu, held, checks.len()));
-        }
+        held_at.push((*mu, held, checks.len()));
         row(
             format!("ordinary, design μ {mu:.2}"),
             metrics,
@@ -1375,26 +1461,47 @@ fn write_design_mu(
     }
     let _ = writeln!(md);
     if let Some(peak) = ordinary_peak_g {
-        let _ = writeln!(
-            md,
-            "Ordinary as written asks for at most {peak:.2} g (`|γ_des| vx / g`) on these \
-             scenarios, so its eq 5 yaw-rate limit `{EQ5_YAW_RATE_FRACTION} μ g / vx` binds only \
-             at a design μ below {:.2}: the rows above that are the same runs as ordinary as \
-             written.\n",
-            peak / EQ5_YAW_RATE_FRACTION
-        );
-    }
-    if let Some((mu, held, total)) = best {
-        let _ = if held == total {
-            writeln!(
+        let binds_below = peak / EQ5_YAW_RATE_FRACTION;
+        // Reaching the limit of the μ it was written for (to rounding): it binds as written.
+        let as_written = written.and_then(|(_, mu)| mu);
+        let _ = match as_written {
+            Some(mu) if binds_below >= mu * (1.0 - 1e-9) => writeln!(
                 md,
-                "All {total} orderings hold with a design μ of {mu:.2}.\n"
-            )
+                "Ordinary as written asks for at most {peak:.2} g (`|γ_des| vx / g`) on these \
+                 scenarios: its eq 5 yaw-rate limit `{EQ5_YAW_RATE_FRACTION} μ g / vx` binds at \
+                 the μ it was written for ({mu:.2}), and so at every design μ tried.\n"
+            ),
+            _ => writeln!(
+                md,
+                "Ordinary as written asks for at most {peak:.2} g (`|γ_des| vx / g`) on these \
+                 scenarios, so its eq 5 yaw-rate limit `{EQ5_YAW_RATE_FRACTION} μ g / vx` binds \
+                 only at a design μ below {binds_below:.2}: the rows above that are the same \
+                 runs as ordinary as written.\n"
+            ),
+        };
+    }
+    let most = held_at.iter().map(|(_, held, _)| *held).max();
+    let total = held_at.first().map_or(0, |(_, _, total)| *total);
+    if let (Some(most), true) = (most, total > 0) {
+        let at: Vec<String> = held_at
+            .iter()
+            .filter(|(_, held, _)| *held == most)
+            .map(|(mu, _, _)| format!("{mu:.2}"))
+            .collect();
+        let at = if at.len() == held_at.len() {
+            "at every design μ tried".to_string()
+        } else if at.len() == 1 {
+            format!("at μ {}", at[0])
+        } else {
+            format!("at μ {}", at.join(", "))
+        };
+        let _ = if most == total {
+            writeln!(md, "All {total} orderings hold {at}.\n")
         } else {
             writeln!(
                 md,
                 "With none of the design μ tried do all {total} orderings hold; the most is \
-                 {held} of {total}, at μ {mu:.2}.\n"
+                 {most} of {total}, {at}.\n"
             )
         };
     }
@@ -1609,6 +1716,8 @@ struct Evidence<'e, 'r> {
     other_driver: OtherDriver<'e>,
     /// Ordinary's design-μ rows.
     design: &'e [(f64, Vec<Metrics>)],
+    /// The parts [`held_equal`] compares in which ordinary and adaptive differ.
+    differences: &'e [&'static str],
 }
 
 /// A data-driven explanation of every ordering that does not hold: what the runs, the
@@ -1619,6 +1728,7 @@ fn write_explanations(md: &mut String, checks: &[Check], evidence: &Evidence<'_,
         ablation,
         other_driver,
         design,
+        differences,
     } = *evidence;
     let failing: Vec<&Check> = checks.iter().filter(|c| !c.holds).collect();
     if failing.is_empty() {
@@ -1658,11 +1768,20 @@ fn write_explanations(md: &mut String, checks: &[Check], evidence: &Evidence<'_,
                 if yaw_rate_limit_never_bound(o.peak_demand)
                     && yaw_rate_limit_never_bound(a.peak_demand)
                 {
+                    let cause = if differences.is_empty() {
+                        "the difference is the correction K".to_string()
+                    } else {
+                        format!(
+                            "the correction K is not the only difference: the two differ in \
+                             their {} too (see above)",
+                            differences.join(", ")
+                        )
+                    };
                     let _ = write!(
                         md,
                         "The yaw-rate limits never bind here (peak γ_des / road {:.2} for \
                          ordinary, {:.2} for adaptive, below eq 5's {EQ5_YAW_RATE_FRACTION}), so \
-                         both track the same reference and the difference is the correction K. ",
+                         both track the same reference and {cause}. ",
                         o.peak_demand, a.peak_demand
                     );
                 } else {
@@ -1672,13 +1791,20 @@ fn write_explanations(md: &mut String, checks: &[Check], evidence: &Evidence<'_,
                         o.peak_demand, a.peak_demand
                     );
                 }
-                if a.k_min < 1.0 || a.k_max > 1.0 {
+                if (a.k_min < 1.0 || a.k_max > 1.0) && yaw {
                     let _ = write!(
                         md,
                         "Adaptive's K averaged {:.3} over the graded course (from {:.3} to \
                          {:.3}), so it tracks γ_des / K rather than γ_des: K is off 1 even \
                          where the stability index is near zero, unless μ sits on the \
                          correction table's middle row.",
+                        a.k_mean, a.k_min, a.k_max
+                    );
+                } else if a.k_min < 1.0 || a.k_max > 1.0 {
+                    let _ = write!(
+                        md,
+                        "Adaptive's K averaged {:.3} over the graded course (from {:.3} to \
+                         {:.3}).",
                         a.k_mean, a.k_min, a.k_max
                     );
                 } else {
@@ -1722,18 +1848,45 @@ fn write_explanations(md: &mut String, checks: &[Check], evidence: &Evidence<'_,
                 let _ = write!(
                     md,
                     "{label} asked for up to {:.2} times the yaw rate the road carries at its \
-                     lowest μ of {:.2} (adaptive: {:.2} times)",
-                    f.peak_demand, f.mu_min, a.peak_demand
+                     lowest μ of {:.2}",
+                    f.peak_demand, f.mu_min
                 );
+                if label != "adaptive" {
+                    let _ = write!(md, " (adaptive: {:.2} times)", a.peak_demand);
+                }
                 if label == "ordinary" {
-                    let _ = write!(
-                        md,
-                        ": its reference is limited for the design road, not this one, and the \
-                         yaw moment that tracks it works the rear axle harder (rear slip angles \
-                         up to {:.1}°, adaptive {:.1}°)",
+                    // Whether a lower design μ (the design-μ rows) gives ordinary the ordering:
+                    // only then is its limit, written for another road, the lever.
+                    let speed_beta = facts(name, "speed_only").map(|s| s.metrics.max_abs_sideslip);
+                    let ordered = |m: &Metrics| match (c.expectation, speed_beta) {
+                        (Expectation::BelowSpeedOnlySideslip(_), Some(limit)) => {
+                            m.completed && m.max_abs_sideslip < limit
+                        }
+                        _ => m.completed,
+                    };
+                    let s = SCENARIOS.iter().position(|n| *n == name);
+                    let lower_mu_orders = design
+                        .iter()
+                        .any(|(_, rows)| s.and_then(|s| rows.get(s)).is_some_and(ordered));
+                    let slip = format!(
+                        "rear slip angles up to {:.1}°, adaptive {:.1}°",
                         f.rear_slip_max.to_degrees(),
                         a.rear_slip_max.to_degrees()
                     );
+                    let _ = if lower_mu_orders || design.is_empty() {
+                        write!(
+                            md,
+                            ": its reference is limited for the design road, not this one, and \
+                             the yaw moment that tracks it works the rear axle harder ({slip})"
+                        )
+                    } else {
+                        write!(
+                            md,
+                            "; its reference is limited for the design road, not this one, but \
+                             the design-μ table finds no fixed μ at which the ordering holds, so \
+                             that limit does not explain it ({slip})"
+                        )
+                    };
                 }
                 let _ = write!(md, ".");
                 let alone: Vec<String> = ["no_mu_limits", "no_correction"]
@@ -1842,41 +1995,61 @@ fn write_explanations(md: &mut String, checks: &[Check], evidence: &Evidence<'_,
     let _ = writeln!(md);
 }
 
-/// A metric as [`WORSE_METRICS`] lists it: name, value, decimals shown, unit.
-type NamedMetric = (&'static str, fn(&Metrics) -> f64, usize, &'static str);
+/// A metric as [`WORSE_METRICS`] lists it: name, value against the μ-limited reference (or
+/// the only value), the same against the intent reference for an error graded against both,
+/// decimals shown, unit.
+type NamedMetric = (
+    &'static str,
+    fn(&Metrics) -> f64,
+    Option<fn(&Metrics) -> f64>,
+    usize,
+    &'static str,
+);
 
-/// The metrics of the scenario tables on which a lower value is better, with how they are
-/// named and shown (decimals, unit).
-const WORSE_METRICS: [NamedMetric; 9] = [
+/// The error and stability metrics of the scenario tables and the reduction tables, on which a
+/// lower value is better, with how they are named and shown (decimals, unit). Not among them:
+/// RMS Mz (the effort) and peak γ_des / road (the demand).
+const WORSE_METRICS: [NamedMetric; 10] = [
     (
-        "μ-limited yaw-rate RMS",
+        "yaw-rate RMS",
         |m| m.yaw_rate_rms_error,
+        Some(|m| m.yaw_rate_rms_error_intent),
         5,
         " rad/s",
     ),
     (
-        "μ-limited sideslip RMS",
+        "sideslip RMS",
         |m| m.sideslip_rms_error,
+        Some(|m| m.sideslip_rms_error_intent),
         5,
         " rad",
     ),
     (
-        "intent yaw-rate RMS",
-        |m| m.yaw_rate_rms_error_intent,
-        5,
+        "yaw-rate max",
+        |m| m.yaw_rate_max_error,
+        Some(|m| m.yaw_rate_max_error_intent),
+        4,
         " rad/s",
     ),
     (
-        "intent sideslip RMS",
-        |m| m.sideslip_rms_error_intent,
+        "sideslip max",
+        |m| m.sideslip_max_error,
+        Some(|m| m.sideslip_max_error_intent),
         5,
         " rad",
     ),
-    ("path RMS", |m| m.path_rms_error, 3, " m"),
-    ("path max", |m| m.path_max_error, 3, " m"),
-    ("cones", |m| f64::from(m.cone_violations), 0, ""),
-    ("max |β|", |m| m.max_abs_sideslip.to_degrees(), 2, "°"),
-    ("speed RMS", |m| m.speed_rms_error, 2, " m/s"),
+    ("path RMS", |m| m.path_rms_error, None, 3, " m"),
+    ("path max", |m| m.path_max_error, None, 3, " m"),
+    ("cones", |m| f64::from(m.cone_violations), None, 0, ""),
+    ("max |β|", |m| m.max_abs_sideslip.to_degrees(), None, 2, "°"),
+    (
+        "time outside the β–β̇ region",
+        |m| m.time_outside_stability_region,
+        None,
+        2,
+        " s",
+    ),
+    ("speed RMS", |m| m.speed_rms_error, None, 2, " m/s"),
 ];
 
 /// Every scenario-table metric on which adaptive does worse than ordinary, per scenario, with
@@ -1886,6 +2059,7 @@ fn write_adaptive_worse<'r>(
     md: &mut String,
     main: &dyn Fn(&str, &str) -> Option<&'r Metrics>,
     ablation: &dyn Fn(&str) -> Vec<(&'r str, &'r Metrics)>,
+    ablated: bool,
 ) {
     let pairs: Vec<(&str, &Metrics, &Metrics)> = SCENARIOS
         .iter()
@@ -1899,37 +2073,51 @@ fn write_adaptive_worse<'r>(
         "## Where adaptive does worse than ordinary
 "
     );
+    let variants_said = if ablated {
+        " and, where one of the ablation variants does better than adaptive on the metric, the \
+         best of them: the difference goes with the adaptation that variant removes (a hint, \
+         not a measured cause, where the difference is small). The ablation runs only on \
+         dlc-mu-split, dlc-joint and split-mu-braking"
+    } else {
+        ""
+    };
     let _ = writeln!(
         md,
-        "Every metric of the scenario tables on which adaptive's value is above ordinary's in \
-         this run (adaptive first), with the reduction as in those tables and, where one of the \
-         ablation variants does better than adaptive on the metric, the best of them: the \
-         difference goes with the adaptation that variant removes (a hint, not a measured \
-         cause, where the difference is small). The ablation runs only on dlc-mu-split, \
-         dlc-joint and split-mu-braking. *speed RMS* is not in the tables: the error of the \
-         speed control against the scenario's speed demand.\n"
+        "Every error and stability metric of the scenario and reduction tables on which \
+         adaptive's value is above ordinary's in this run (adaptive first; RMS Mz, the effort, \
+         and peak γ_des / road, the demand, are not among them), with the reduction as in \
+         those tables{variants_said}. *speed RMS* is not in the tables: the error of the speed \
+         control against the scenario's speed demand.\n"
     );
     for (name, o, a) in pairs {
         let variants = ablation(name);
         let mut found = Vec::new();
-        for (k, (what, metric, decimals, unit)) in WORSE_METRICS.into_iter().enumerate() {
-            // The intent rows (2, 3) repeat the μ-limited ones (0, 1) where the limit never
-            // bound for either strategy: one entry, named for both references.
-            let same_as_intent = |k: usize| {
-                let (limited, intent) = (WORSE_METRICS[k].1, WORSE_METRICS[k + 2].1);
-                limited(o) == intent(o) && limited(a) == intent(a)
-            };
-            let what = match k {
-                0 | 1 if same_as_intent(k) => what.replacen("μ-limited", "μ-limited = intent", 1),
-                2 | 3 if same_as_intent(k - 2) => continue,
-                _ => what.to_string(),
-            };
+        // Each error graded against both references is one entry where the two agree for
+        // both strategies (the limit never bound), named for both; else one per reference.
+        let graded = WORSE_METRICS
+            .into_iter()
+            .flat_map(|(what, limited, intent, d, unit)| {
+                let one = |name: String, metric: fn(&Metrics) -> f64| (name, metric, d, unit);
+                match intent {
+                    Some(intent) if limited(o) == intent(o) && limited(a) == intent(a) => {
+                        vec![one(format!("μ-limited = intent {what}"), limited)]
+                    }
+                    Some(intent) => vec![
+                        one(format!("μ-limited {what}"), limited),
+                        one(format!("intent {what}"), intent),
+                    ],
+                    None => vec![one(what.to_string(), limited)],
+                }
+            });
+        for (what, metric, decimals, unit) in graded {
             let (vo, va) = (metric(o), metric(a));
-            // Worse by at least what the one-decimal percentage shows.
+            // Worse by at least what the one-decimal percentage shows, and in the digits
+            // shown.
+            let shown = |v: f64| format!("{v:.decimals$}");
             let worse = if decimals == 0 {
                 va > vo
             } else {
-                reduction(vo, va) <= -0.05
+                reduction(vo, va) <= -0.05 && shown(va) != shown(vo)
             };
             if !worse {
                 continue;
@@ -1966,10 +2154,15 @@ fn write_adaptive_worse<'r>(
 }
 
 fn write_checks(md: &mut String, checks: &[Check]) {
+    let _ = writeln!(md, "## Orderings the comparison is expected to show\n");
     if checks.is_empty() {
+        let _ = writeln!(
+            md,
+            "None applies to this report: they compare the strategies named `ordinary` and \
+             `adaptive` (and `speed_only`), and it does not have both of the first two.\n"
+        );
         return;
     }
-    let _ = writeln!(md, "## Orderings the comparison is expected to show\n");
     for c in checks {
         let mark = if c.holds {
             "holds"
@@ -1979,4 +2172,141 @@ fn write_checks(md: &mut String, checks: &[Check]) {
         let _ = writeln!(md, "- {}: {mark}", c.description);
     }
     let _ = writeln!(md);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A completed run's metrics, zero but for what `set` changes.
+    fn metrics(set: impl Fn(&mut Metrics)) -> Metrics {
+        let mut m = Metrics {
+            completed: true,
+            ..Metrics::default()
+        };
+        set(&mut m);
+        m
+    }
+
+    fn facts(m: &Metrics) -> RunFacts<'_> {
+        RunFacts {
+            metrics: m,
+            k_mean: 0.98,
+            k_min: 0.9,
+            k_max: 1.03,
+            peak_demand: 0.5,
+            mu_min: 0.2,
+            rear_slip_max: 0.01,
+        }
+    }
+
+    #[test]
+    fn where_adaptive_does_worse_lists_max_errors_but_not_what_prints_equal() {
+        let o = metrics(|m| {
+            m.yaw_rate_max_error = 0.0187;
+            m.yaw_rate_max_error_intent = 0.0187;
+            m.max_abs_sideslip = 0.2100_f64.to_radians();
+            m.rms_yaw_moment = 100.0;
+        });
+        let a = metrics(|m| {
+            m.yaw_rate_max_error = 0.0218;
+            m.yaw_rate_max_error_intent = 0.0218;
+            m.max_abs_sideslip = 0.2102_f64.to_radians();
+            m.rms_yaw_moment = 200.0;
+        });
+        let main = |_: &str, strategy: &str| match strategy {
+            "ordinary" => Some(&o),
+            "adaptive" => Some(&a),
+            _ => None,
+        };
+        let mut md = String::new();
+        write_adaptive_worse(&mut md, &main, &|_| Vec::new(), false);
+        let dry = md
+            .lines()
+            .find(|l| l.starts_with("- **dlc-dry**"))
+            .expect("a line per scenario");
+        assert!(
+            dry.contains("μ-limited = intent yaw-rate max 0.0218 against 0.0187 rad/s"),
+            "{dry}"
+        );
+        // 0.21° against 0.21°, and the yaw moment is effort, not error.
+        assert!(!dry.contains("max |β|") && !dry.contains("Mz"), "{dry}");
+        // No ablation ran: none is mentioned.
+        assert!(!md.contains("ablation"), "{md}");
+    }
+
+    #[test]
+    fn design_mu_says_when_rows_tie_and_when_the_limit_binds_as_written() {
+        let row = vec![metrics(|_| {}); SCENARIOS.len()];
+        let design: Vec<(f64, Vec<Metrics>)> = [1.0, 0.5].map(|mu| (mu, row.clone())).to_vec();
+        let written = Some((Path::new("ordinary.yaw"), Some(1.0)));
+        let mut md = String::new();
+        write_design_mu(
+            &mut md,
+            written,
+            &design,
+            Some(&row),
+            Some(&row),
+            Some(0.85),
+        );
+        assert!(md.contains(", at every design μ tried."), "{md}");
+        assert!(
+            md.contains("binds at the μ it was written for (1.00)"),
+            "{md}"
+        );
+        // Without adaptive no ordering is counted, and none is said to hold.
+        let mut md = String::new();
+        write_design_mu(&mut md, written, &design, None, None, Some(0.28));
+        assert!(!md.contains("orderings hold"), "{md}");
+        assert!(md.contains("which this report does not have"), "{md}");
+        assert!(!md.contains("shown for comparison"), "{md}");
+        assert!(md.contains("binds only at a design μ below 0.33"), "{md}");
+    }
+
+    #[test]
+    fn explanations_name_every_difference_and_never_compare_adaptive_with_itself() {
+        let o = metrics(|m| m.yaw_rate_rms_error = 0.007);
+        let a = metrics(|m| {
+            m.yaw_rate_rms_error = 0.010;
+            m.max_abs_sideslip = 0.02;
+        });
+        let s = metrics(|m| m.max_abs_sideslip = 0.01);
+        let by_name = |_: &str, strategy: &str| match strategy {
+            "ordinary" => Some(facts(&o)),
+            "adaptive" => Some(facts(&a)),
+            "speed_only" => Some(facts(&s)),
+            _ => None,
+        };
+        let check = |scenario: &str, expectation| Check {
+            description: String::new(),
+            holds: false,
+            scenario: scenario.to_string(),
+            expectation,
+        };
+        let checks = [
+            check("dlc-mu-split", Expectation::AdaptiveTracksYawRate),
+            check("dlc-joint", Expectation::BelowSpeedOnlySideslip("adaptive")),
+        ];
+        let explain = |differences: &[&'static str]| {
+            let mut md = String::new();
+            let evidence = Evidence {
+                facts: &by_name,
+                ablation: &|_, _| None,
+                other_driver: &|_, _| None,
+                design: &[],
+                differences,
+            };
+            write_explanations(&mut md, &checks, &evidence);
+            md
+        };
+        let md = explain(&[]);
+        assert!(md.contains("the difference is the correction K"), "{md}");
+        assert!(!md.contains("(adaptive: "), "{md}");
+        let md = explain(&["yaw-moment base gains"]);
+        assert!(!md.contains("the difference is the correction K"), "{md}");
+        assert!(
+            md.contains("differ in their yaw-moment base gains too"),
+            "{md}"
+        );
+    }
 }

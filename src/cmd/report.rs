@@ -1,7 +1,8 @@
 //! `yawc report [--out DIR] [FILE...]`: the paper's comparison as a Markdown report with plots.
 //!
 //! Without files it reports on `strategies/{speed-only,ordinary,adaptive}.yaw` and the ablation
-//! variants in `strategies/ablation/` of this checkout.
+//! variants in `strategies/ablation/` of this checkout. With files, the ablation table runs
+//! the variants given with `--ablation` (each compared with the strategy named `adaptive`).
 //!
 //! With `--engine generated` (the default) a strategy file whose text matches one compiled into
 //! this binary (`yawc-strategies`, by SHA-256) runs through its generated controller, and every
@@ -17,8 +18,13 @@ use super::load;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Strategy files (default: the three strategies in strategies/ and strategies/ablation/).
+    /// Strategy files (default: the three strategies in strategies/, with the variants in
+    /// strategies/ablation/ as the ablation).
     pub files: Vec<PathBuf>,
+    /// A variant of the strategy named `adaptive` for the ablation table (repeatable; with
+    /// FILEs, no ablation runs without it).
+    #[arg(long = "ablation", value_name = "FILE")]
+    pub ablation: Vec<PathBuf>,
     /// Output directory.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
@@ -87,9 +93,14 @@ pub fn run(args: Args) -> ExitCode {
             .iter()
             .map(|n| dir.join(format!("{n}.yaw")))
             .collect();
-        (main, yaw_files(&dir.join("ablation")))
+        let ablation = if args.ablation.is_empty() {
+            yaw_files(&dir.join("ablation"))
+        } else {
+            args.ablation.clone()
+        };
+        (main, ablation)
     } else {
-        (args.files.clone(), Vec::new())
+        (args.files.clone(), args.ablation.clone())
     };
     let mut failed = false;
     let mut load_all = |paths: &[PathBuf]| -> Vec<Entry> {
