@@ -7,7 +7,7 @@
 use std::collections::{HashMap, HashSet};
 
 use crate::ast::{self, ExprKind, Span};
-use crate::diagnostics::{did_you_mean, Diagnostic};
+use crate::diagnostics::{did_you_mean, did_you_mean_or_list, Diagnostic};
 use crate::ir::{self, Expr, Func, Signal, WheelSignal};
 use crate::units::{parse_unit, unit_text, Dim};
 
@@ -177,6 +177,8 @@ struct ScheduleInfo {
 struct FuzzyInfo {
     index: usize,
     output_dim: Dim,
+    /// Where its output's range (and unit) is written, for a diagnostic about its dimension.
+    output_range: Option<Span>,
     /// The name of its output variable (`dkp` in `fuzzy f { output dkp ... }`).
     output_name: String,
 }
@@ -373,11 +375,16 @@ impl<'a> Checker<'a> {
                 let index = fuzzy.len();
                 let (sys, output_dim) = self.fuzzy_block(f, stage);
                 let output_name = sys.output.name.clone();
+                let output_range = f.items.iter().find_map(|item| match item {
+                    ast::FuzzyItem::Output(v) => Some(v.range.span),
+                    _ => None,
+                });
                 self.fuzzy.insert(
                     &f.name.name,
                     FuzzyInfo {
                         index,
                         output_dim,
+                        output_range,
                         output_name,
                     },
                 );
@@ -543,13 +550,33 @@ impl<'a> Checker<'a> {
     }
 
     fn expect_dim(&mut self, e: &ast::Expr, got: Dim, expected: Dim, what: &str) -> bool {
+        self.expect_dim_or(e, got, expected, what, None)
+    }
+
+    /// [`Checker::expect_dim`] with `hint` for an expression that is not a literal.
+    fn expect_dim_or(
+        &mut self,
+        e: &ast::Expr,
+        got: Dim,
+        expected: Dim,
+        what: &str,
+        hint: Option<&str>,
+    ) -> bool {
         if got.fits(expected) {
             return true;
         }
+        let literal = matches!(&e.kind, ExprKind::Number { .. });
+        let with_unit = matches!(&e.kind, ExprKind::Number { unit: Some(_), .. });
         let hint = bare_factor_hint(e, got, expected).unwrap_or_else(|| {
-            format!(
-                "{what} is in {expected}; write a unit of that dimension after the number, or a bare number in SI"
-            )
+            if expected == Dim::NONE && with_unit {
+                format!("{what} is a pure number: drop the unit")
+            } else if literal {
+                format!(
+                    "{what} is in {expected}; write a unit of that dimension after the number, or a bare number in SI"
+                )
+            } else {
+                hint.map_or_else(|| format!("{what} is in {expected}"), str::to_string)
+            }
         });
         self.err(
             Diagnostic::new(r(e.span), format!("wrong dimension for {what}"))
@@ -834,7 +861,42 @@ impl<'a> Checker<'a> {
                 (ir::BinOp::Pow, dim)
             }
         };
-        (Expr::Binary(irop, Box::new(x), Box::new(y)), dim)
+        // A division by a constant zero is reported above; any other operation of finite
+        // constants that gives infinity or NaN is one here, at the operation.
+        let zero_divisor = irop == ir::BinOp::Div && const_eval(&y) == Some(0.0);
+        let negative_base = irop == ir::BinOp::Pow && const_eval(&x).is_some_and(|v| v < 0.0);
+        let out = Expr::Binary(irop, Box::new(x), Box::new(y));
+        if let (false, Expr::Binary(_, x, y)) = (zero_divisor, &out) {
+            let hint = if negative_base {
+                "a negative number to a fractional power is not a number (NaN); take the power \
+                 of its size, or write the root of a square"
+            } else {
+                "the result is beyond the largest number (about 1.8e308)"
+            };
+            self.finite_operation(&out, &[x, y], span, hint);
+        }
+        (out, dim)
+    }
+
+    /// `e`, an operation on `operands`, as a constant that is infinite or NaN although its
+    /// operands are finite constants: an error at `span` (it would be so at every step).
+    fn finite_operation(&mut self, e: &Expr, operands: &[&Expr], span: Span, hint: &str) {
+        let finite = |x: &Expr| const_eval(x).is_some_and(f64::is_finite);
+        if !operands.iter().all(|x| finite(x)) {
+            return;
+        }
+        if let Some(v) = const_eval(e).filter(|v| !v.is_finite()) {
+            let (what, value) = if v.is_nan() {
+                ("not a number", "NaN")
+            } else {
+                ("infinite", "infinity")
+            };
+            self.err(
+                Diagnostic::new(r(span), format!("constant expression is {what}"))
+                    .with_label(format!("evaluates to {value} at every step"))
+                    .with_hint(hint),
+            );
+        }
     }
 
     fn name(&mut self, id: &'a ast::Ident, stage: Stage) -> (Expr, Dim) {
@@ -1052,10 +1114,21 @@ impl<'a> Checker<'a> {
                     Dim::NONE
                 }
             };
-            return (
-                Expr::Call(f, lowered.into_iter().map(|(e, _)| e).collect()),
-                dim,
-            );
+            let negative_root =
+                f == Func::Sqrt && const_eval(&lowered[0].0).is_some_and(|v| v < 0.0);
+            let out = Expr::Call(f, lowered.into_iter().map(|(e, _)| e).collect());
+            if let (false, Expr::Call(_, operands)) = (negative_root, &out) {
+                let operands: Vec<&Expr> = operands.iter().collect();
+                self.finite_operation(
+                    &out,
+                    &operands,
+                    span,
+                    &format!(
+                        "`{n}` of these arguments is beyond the largest number (about 1.8e308)"
+                    ),
+                );
+            }
+            return (out, dim);
         }
         if self.schedules.contains_key(n) {
             return self
@@ -1994,7 +2067,11 @@ impl<'a> Checker<'a> {
                         format!("`{name}` is not a variable of `{block}`"),
                     )
                     .with_label("no input or output of this name")
-                    .maybe_hint(did_you_mean(name, var_names.keys().copied())),
+                    .with_hint({
+                        let mut names: Vec<&str> = var_names.keys().copied().collect();
+                        names.sort_unstable();
+                        did_you_mean_or_list(name, names, "inputs and the output")
+                    }),
                 );
             }
         }
@@ -2121,7 +2198,7 @@ impl<'a> Checker<'a> {
         };
         let span_of_expr = v.expr.as_ref().map(|e| e.span).unwrap_or(v.name.span);
         let (range, rdim) = self
-            .range_lit(&v.range, "the input range")
+            .range_lit(&v.range, "input range")
             .unwrap_or(([0.0, 1.0], Dim::Any));
         if !rdim.fits(dim) {
             self.err(
@@ -2154,7 +2231,7 @@ impl<'a> Checker<'a> {
         default_terms: Option<&'a ast::Terms>,
     ) -> (ir::FuzzyOutput, Dim) {
         let (range, rdim) = self
-            .range_lit(&v.range, "the output range")
+            .range_lit(&v.range, "output range")
             .unwrap_or(([0.0, 1.0], Dim::Any));
         let universe = self.universe(v).unwrap_or(range);
         let on_range = v.universe.is_none().then_some(rdim);
@@ -2172,7 +2249,7 @@ impl<'a> Checker<'a> {
 
     fn universe(&mut self, v: &'a ast::Variable) -> Option<[f64; 2]> {
         let u = v.universe.as_ref()?;
-        let (x, d) = self.range_lit(u, "the universe")?;
+        let (x, d) = self.range_lit(u, "universe")?;
         if !d.is_dimensionless() {
             self.err(
                 Diagnostic::new(r(u.span), "the universe takes no unit")
@@ -2183,8 +2260,10 @@ impl<'a> Checker<'a> {
         Some(x)
     }
 
-    /// `[lo, hi] unit` → SI values, checking emptiness and order.
+    /// `[lo, hi] unit` → SI values, checking emptiness, order and that the width is a finite
+    /// number; `what` names it (`input range`, `output range`, `universe`).
     fn range_lit(&mut self, rl: &'a ast::RangeLit, what: &str) -> Option<([f64; 2], Dim)> {
+        let what = &format!("the {what}");
         let unit = match &rl.unit {
             Some(u) => match parse_unit(&u.text) {
                 Some(x) => Some((x, u.span)),
@@ -2216,9 +2295,10 @@ impl<'a> Checker<'a> {
                 dim = dim.join(d);
             }
         }
+        let name = what.trim_start_matches("the ");
         if vals[0] == vals[1] {
             self.err(
-                Diagnostic::new(r(rl.span), format!("empty range in {what}"))
+                Diagnostic::new(r(rl.span), format!("empty {name}"))
                     .with_label(format!("both ends are {}", show(vals[0])))
                     .with_hint("a range needs lo < hi"),
             );
@@ -2226,7 +2306,7 @@ impl<'a> Checker<'a> {
         }
         if vals[0] > vals[1] {
             self.err(
-                Diagnostic::new(r(rl.span), format!("inverted range in {what}"))
+                Diagnostic::new(r(rl.span), format!("inverted {name}"))
                     .with_label(format!(
                         "{} is greater than {}",
                         show(vals[0]),
@@ -2237,6 +2317,20 @@ impl<'a> Checker<'a> {
                         show(vals[1]),
                         show(vals[0])
                     )),
+            );
+            return None;
+        }
+        if !(vals[1] - vals[0]).is_finite() {
+            self.err(
+                Diagnostic::new(r(rl.span), format!("{name} too wide"))
+                    .with_label(format!(
+                        "its width {} - ({}) is beyond the largest number",
+                        show(vals[1]),
+                        show(vals[0])
+                    ))
+                    .with_hint(
+                        "scaling onto it would give infinities: narrow it to the values met",
+                    ),
             );
             return None;
         }
@@ -2619,7 +2713,11 @@ impl<'a> Checker<'a> {
                             format!("`{}` is not an input of `{block}`", a.name),
                         )
                         .with_label("unknown input")
-                        .maybe_hint(did_you_mean(&a.name, input_names.iter().copied())),
+                        .with_hint(did_you_mean_or_list(
+                            &a.name,
+                            input_names.iter().copied(),
+                            "inputs",
+                        )),
                     );
                 }
             }
@@ -2918,7 +3016,11 @@ impl<'a> Checker<'a> {
                         format!("`{}` is not an input", c.variable.name),
                     )
                     .with_label("unknown input")
-                    .maybe_hint(did_you_mean(&c.variable.name, input_names.iter().copied())),
+                    .with_hint(did_you_mean_or_list(
+                        &c.variable.name,
+                        input_names.iter().copied(),
+                        "inputs",
+                    )),
                 );
                 continue;
             };
@@ -3079,18 +3181,23 @@ impl<'a> Checker<'a> {
             };
             let (index, out_dim) = (info.index, info.output_dim);
             if !out_dim.fits(expected) {
-                c2.err(
-                    Diagnostic::new(
-                        r(id.span),
-                        format!("wrong dimension for the output of `{}`", id.name),
-                    )
-                    .with_label(format!(
-                        "its output range is in {out_dim}, `{key}` needs {expected}"
-                    ))
-                    .with_hint(
-                        "give the fuzzy block's output range in the unit of the gain it tunes",
-                    ),
-                );
+                let hint = if key == "correction" {
+                    "K is a pure number: give the correction block's output range without a unit"
+                } else {
+                    "give the fuzzy block's output range in the unit of the gain it tunes"
+                };
+                let mut d = Diagnostic::new(
+                    r(id.span),
+                    format!("wrong dimension for the output of `{}`", id.name),
+                )
+                .with_label(format!(
+                    "its output range is in {out_dim}, `{key}` needs {expected}"
+                ))
+                .with_hint(hint);
+                if let Some(range) = info.output_range {
+                    d = d.with_secondary(r(range), format!("the output range, in {out_dim}"));
+                }
+                c2.err(d);
             }
             Some(index)
         };
@@ -3190,11 +3297,30 @@ impl<'a> Checker<'a> {
         let keyword_span = head(c.span, c.kind.keyword());
         let (error, error_dim) = match expr_of("error") {
             Some(x) => {
+                let before = self.errors.len();
                 let (e, d) = self.expr(x, stage);
-                if stage == Stage::YawError {
-                    self.expect_dim(x, d, Dim::PER_S, "the yaw-rate error");
+                let (expected, what, hint) = if stage == Stage::YawError {
+                    (
+                        Dim::PER_S,
+                        "the yaw-rate error",
+                        "the yaw-rate error compares yaw rates, e.g. `yaw_rate_des - yaw_rate_nominal`",
+                    )
+                } else {
+                    (
+                        Dim::M_PER_S,
+                        "the speed error",
+                        "the speed error compares speeds, e.g. `vx_des - vx`",
+                    )
+                };
+                // A wrong error makes every gain look wrong: its diagnostic is the one, and
+                // the gains are not checked against it.
+                if self.errors.len() > before
+                    || !self.expect_dim_or(x, d, expected, what, Some(hint))
+                {
+                    (e, Dim::Any)
+                } else {
+                    (e, d)
                 }
-                (e, d)
             }
             None => {
                 let example = if stage == Stage::Speed {
@@ -3606,7 +3732,8 @@ fn source_hint(e: &ast::Expr) -> String {
 /// spells otherwise are in [`RESPELT`].
 fn familiar_unit(text: &str) -> Option<&'static str> {
     Some(match text {
-        "g" => "grams are not a unit here (`g` is the gravity constant): give the mass in kg, e.g. `1.411 kg`",
+        "g" => "`g` is the gravity constant, not a unit: put `*` between the number and it (a mass is given in kg, e.g. `1.411 kg`)",
+        "hp" | "bhp" | "PS" => "horsepower is not a unit here: give the power in kW, e.g. `28 kW`",
         "t" => "tonnes are not a unit here: give the mass in kg, e.g. `1411 kg`",
         "lb" | "lbs" => "pounds are not a unit here: give the mass in kg",
         "min" => "minutes are not a unit here: give the time in s",

@@ -359,16 +359,39 @@ pub fn did_you_mean<'a>(
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<String> {
     let mut best: Option<(usize, &str)> = None;
+    let mut tied = false;
     for c in candidates {
         let d = edit_distance(&name.to_lowercase(), &c.to_lowercase());
         let limit = (name.chars().count().max(c.chars().count()) / 3).max(1);
-        // Ties go to the alphabetically first candidate, so the answer never depends on the
-        // order the candidates come in (they often come from a hash map).
-        if d <= limit && best.is_none_or(|(bd, bc)| d < bd || (d == bd && c < bc)) {
-            best = Some((d, c));
+        if d > limit {
+            continue;
+        }
+        match best {
+            Some((bd, bc)) if d == bd && c != bc => tied = true,
+            Some((bd, _)) if d >= bd => {}
+            _ => {
+                best = Some((d, c));
+                tied = false;
+            }
         }
     }
-    best.map(|(_, c)| format!("did you mean `{c}`?"))
+    // Two candidates as near as each other (`NM` is one edit from `NB`, `NS` and `PM`): a
+    // guess between them would mislead, so the caller lists the names instead.
+    best.filter(|_| !tied)
+        .map(|(_, c)| format!("did you mean `{c}`?"))
+}
+
+/// [`did_you_mean`], or where no one candidate is near enough, `the {what} are a, b, c` (in
+/// the order given): a short list beats silence when a name is one edit from several.
+pub fn did_you_mean_or_list<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str> + Clone,
+    what: &str,
+) -> String {
+    did_you_mean(name, candidates.clone()).unwrap_or_else(|| {
+        let names: Vec<String> = candidates.into_iter().map(|c| format!("`{c}`")).collect();
+        format!("the {what} are {}", names.join(", "))
+    })
 }
 
 /// Levenshtein distance with adjacent transpositions counted as one edit.

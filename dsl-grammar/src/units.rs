@@ -107,7 +107,7 @@ impl fmt::Display for Dim {
             Dim::Any => return f.write_str("any"),
         };
         let named = match e {
-            [0, 0, 0] => Some("1 (dimensionless, e.g. rad)"),
+            [0, 0, 0] => Some("1 (a pure number)"),
             [1, 0, 0] => Some("kg"),
             [0, 1, 0] => Some("m"),
             [0, 0, 1] => Some("s"),
@@ -117,8 +117,11 @@ impl fmt::Display for Dim {
             [0, 1, -2] => Some("m/s^2"),
             [1, 1, -2] => Some("N"),
             [1, 2, -2] => Some("N*m"),
-            [1, 2, -3] => Some("W"),
-            [1, 2, 0] => Some("kg*m^2"),
+            // Powers and inertias are also what a gain on a wrong error comes out in: both
+            // spellings.
+            [1, 2, -3] => Some("W (N*m/s)"),
+            [1, 2, 0] => Some("kg*m^2 (N*m*s^2)"),
+            [1, 1, 0] => Some("kg*m (N*s^2)"),
             [1, 0, -1] => Some("N*s/m"),
             [1, 0, -2] => Some("N/m"),
             [1, 1, -1] => Some("N*s"),
