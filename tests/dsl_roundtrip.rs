@@ -101,6 +101,27 @@ fn comments_from_different_lines_stay_apart() {
     }
 }
 
+/// `2 m ^ 2` is (2 m)², 4 m², and `2 m^2` is 2 m²: the space is part of the meaning, and the
+/// layout keeps it (and the value).
+#[test]
+fn a_power_of_a_number_with_a_unit_keeps_its_spacing() {
+    let path = format!("{}/strategies/ordinary.yaw", env!("CARGO_MANIFEST_DIR"));
+    let canonical = std::fs::read_to_string(path).expect("ordinary.yaw");
+    let line = canonical
+        .lines()
+        .find(|l| l.trim_start().starts_with("limit yaw_rate"))
+        .expect("a yaw-rate limit");
+    let powered = format!("{line} * (2 m ^ 2) / (4 m^2)");
+    let source = canonical.replacen(line, &powered, 1);
+    let formatted = yawc_dsl::format(&source).expect("parses");
+    assert!(formatted.contains("(2 m ^ 2) / (4 m^2)"), "{formatted}");
+    let (before, after) = (
+        yawc_dsl::compile(&source).expect("checks"),
+        yawc_dsl::compile(&formatted).expect("checks"),
+    );
+    assert_eq!(before, after);
+}
+
 /// A byte-order mark at the start (some Windows editors write one) is kept, as CRLF is.
 #[test]
 fn a_byte_order_mark_is_kept() {

@@ -96,3 +96,17 @@ pub fn crate_files(
         },
     ])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A strategy's description may hold `"` and `\\` (the language escapes them): the manifest's
+    /// string escapes them again, so the `Cargo.toml` stays valid TOML.
+    #[test]
+    fn toml_strings_escape_quotes_backslashes_and_controls() {
+        assert_eq!(toml_string(r#"the "x" one \ a"#), r#""the \"x\" one \\ a""#);
+        assert_eq!(toml_string("tab\there\n"), r#""tab\there\n""#);
+        assert_eq!(toml_string("\u{7}"), r#""\u0007""#);
+    }
+}

@@ -189,3 +189,35 @@ fn call(func: Func, args: &[Expr], env: &Env<'_>) -> TokenStream {
     let function = paths::math(name);
     quote!(#function(#(#args),*))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `a - (b - c)` is not `a - b - c` in floating point (nor in exact arithmetic): a right
+    /// operand of the operator's own precedence keeps its parentheses, for all four operators.
+    #[test]
+    fn a_right_operand_of_the_same_precedence_keeps_its_parentheses() {
+        let intermediates = BTreeMap::new();
+        let env = Env {
+            intermediates: &intermediates,
+            schedules: &[],
+        };
+        let signal = |s| Box::new(Expr::Signal(s));
+        for (op, text) in [
+            (BinOp::Add, "+"),
+            (BinOp::Sub, "-"),
+            (BinOp::Mul, "*"),
+            (BinOp::Div, "/"),
+        ] {
+            let inner = Expr::Binary(op, signal(Signal::Vy), Box::new(Expr::Const(1.0)));
+            let nested = Expr::Binary(op, signal(Signal::Vx), Box::new(inner));
+            let printed = expr(&nested, &env).to_string();
+            assert!(printed.contains(&format!("{text} (")), "{printed}");
+            // A left operand of the same precedence needs none.
+            let inner = Expr::Binary(op, signal(Signal::Vy), Box::new(Expr::Const(1.0)));
+            let left = Expr::Binary(op, Box::new(inner), signal(Signal::Vx));
+            assert!(!expr(&left, &env).to_string().contains('('), "{op:?}");
+        }
+    }
+}

@@ -213,6 +213,10 @@ mod tests {
         assert_eq!(n.ident("2wd", Case::Snake), "_2wd");
         assert_eq!(n.ident("é", Case::Snake), "item");
         assert_eq!(n.ident("_", Case::Snake), "item_2");
+        // The step's own parameters and the crates and types its code names.
+        for taken in ["sensors", "dt", "core", "yawc_runtime", "f64"] {
+            assert_eq!(n.ident(taken, Case::Snake), format!("{taken}_"));
+        }
     }
 
     #[test]

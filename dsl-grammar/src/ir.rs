@@ -599,6 +599,42 @@ mod unlimited {
 mod tests {
     use super::*;
 
+    /// The weighted average's representative value of each shape, as the doc comment gives it.
+    #[test]
+    fn each_shape_has_its_documented_centre() {
+        let cases = [
+            (
+                Membership::Triangle {
+                    a: -1.0,
+                    b: 0.25,
+                    c: 2.0,
+                },
+                0.25,
+            ),
+            (
+                Membership::Trapezoid {
+                    a: -1.0,
+                    b: -1.0,
+                    c: -0.5,
+                    d: 0.0,
+                },
+                -0.75,
+            ),
+            (
+                Membership::Gaussian {
+                    mean: 0.3,
+                    sigma: 1.0,
+                },
+                0.3,
+            ),
+            (Membership::ShoulderLeft { a: -2.0, b: -1.0 }, -2.0),
+            (Membership::ShoulderRight { a: 1.0, b: 2.0 }, 2.0),
+        ];
+        for (shape, centre) in cases {
+            assert_eq!(shape.centre(), centre, "{shape:?}");
+        }
+    }
+
     #[test]
     fn unlimited_pid_limits_round_trip_through_json() {
         let pid = Pid {

@@ -272,6 +272,48 @@ fn unit_factor(text: &str, depth: usize) -> Option<((f64, Dim, i32), &str)> {
 mod tests {
     use super::*;
 
+    /// Every unit name against its definition in other units, so that a slip in one factor
+    /// (`mrad` as 0.01) shows; the list must name every unit the language knows.
+    #[test]
+    fn every_unit_name_has_its_definition() {
+        use std::f64::consts::PI;
+        let defined: [(&str, f64, &str); 19] = [
+            ("kg", 1.0, "kg"),
+            ("m", 1.0, "m"),
+            ("km", 1000.0, "m"),
+            ("cm", 0.01, "m"),
+            ("mm", 0.001, "m"),
+            ("s", 1.0, "s"),
+            ("ms", 0.001, "s"),
+            ("h", 3600.0, "s"),
+            ("rad", 1.0, "rad"),
+            ("mrad", 0.001, "rad"),
+            ("deg", PI / 180.0, "rad"),
+            ("rpm", 2.0 * PI / 60.0, "rad/s"),
+            ("Hz", 1.0, "s^-1"),
+            ("N", 1.0, "kg*m/s^2"),
+            ("kN", 1000.0, "N"),
+            ("W", 1.0, "N*m/s"),
+            ("kW", 1000.0, "W"),
+            ("J", 1.0, "N*m"),
+            ("kJ", 1000.0, "J"),
+        ];
+        let mut names: Vec<&str> = defined.iter().map(|(n, _, _)| *n).collect();
+        let mut known = UNIT_NAMES.to_vec();
+        names.sort_unstable();
+        known.sort_unstable();
+        assert_eq!(names, known);
+        for (name, factor, of) in defined {
+            let (f, d) = parse_unit(name).expect("a unit");
+            let (g, e) = parse_unit(of).expect("a unit");
+            assert_eq!(d, e, "{name}");
+            assert!(
+                (f - factor * g).abs() <= 1e-15 * f.abs(),
+                "{name}: {f} against {factor} {of}"
+            );
+        }
+    }
+
     #[test]
     fn compound_units_convert_to_si() {
         let (f, d) = parse_unit("kN/rad").unwrap();
