@@ -1503,7 +1503,7 @@ impl<'a> Checker<'a> {
                         if v <= 0.0 {
                             let mut d =
                                 Diagnostic::new(r(x.span), format!("`{k}` must be positive"))
-                                    .with_label(format!("this is {}", show(v)));
+                                    .with_label(format!("this is {}", as_written(x, v, dim)));
                             d = if what == "cornering_stiffness" {
                                 d.with_hint("cornering stiffnesses are taken positive: N/rad per axle, both tyres together")
                             } else {
@@ -1517,11 +1517,11 @@ impl<'a> Checker<'a> {
                                     format!("implausible {what} parameter `{k}`"),
                                 )
                                 .with_label(format!(
-                                    "{} {} is outside [{}, {}]",
-                                    show(v),
-                                    si_unit(dim),
+                                    "{} is outside [{}, {}] {}",
+                                    as_written(x, v, dim),
                                     show(lo),
-                                    show(hi)
+                                    show(hi),
+                                    si_unit(dim)
                                 ))
                                 .with_hint(format!(
                                     "check the unit; a typical value is `{k} {example}`"
@@ -1641,7 +1641,7 @@ impl<'a> Checker<'a> {
         let mut values: Vec<Vec<f64>> = Vec::new();
         let mut dims: Vec<Dim> = Vec::new();
         let mut width: Option<(usize, Span)> = None;
-        let mut last: Option<(f64, Span)> = None;
+        let mut last: Option<(f64, &'a ast::Expr)> = None;
         for e in &s.entries {
             let expected = if param_is_signal { param_dim } else { Dim::Any };
             let at = self
@@ -1657,23 +1657,23 @@ impl<'a> Checker<'a> {
                         )
                 });
             if let Some((x, _)) = at {
-                if let Some((prev, pspan)) = last {
+                if let Some((prev, previous)) = last {
                     if x <= prev {
                         self.err(
                             Diagnostic::new(r(e.at.span), "schedule breakpoints must increase")
                                 .with_label(format!(
                                     "{} is not greater than {}",
-                                    show_in(x, param_dim),
-                                    show_in(prev, param_dim)
+                                    as_written(&e.at, x, param_dim),
+                                    as_written(previous, prev, param_dim)
                                 ))
-                                .with_secondary(r(pspan), "previous breakpoint")
+                                .with_secondary(r(previous.span), "previous breakpoint")
                                 .with_hint(
                                     "list breakpoints in strictly increasing order, each once",
                                 ),
                         );
                     }
                 }
-                last = Some((x, e.at.span));
+                last = Some((x, &e.at));
                 breakpoints.push(x);
             }
             let comps: Vec<&'a ast::Expr> = match &e.value {
@@ -3883,6 +3883,30 @@ fn probe_points(breakpoints: &[f64], values: &[Vec<f64>]) -> Vec<f64> {
 }
 
 /// A value in a dimension for messages: `10 m/s`, or the bare number when dimensionless.
+/// A literal with a unit as the user wrote it (`60 km/h`, `-95 kN/rad`); `None` for anything
+/// else (a bare number or an expression, whose SI value says as much).
+fn written(x: &ast::Expr) -> Option<String> {
+    match &x.kind {
+        ExprKind::Number {
+            text,
+            unit: Some(unit),
+            ..
+        } => Some(format!("{text} {}", unit.text)),
+        ExprKind::Neg(inner) => written(inner).map(|w| format!("-{w}")),
+        _ => None,
+    }
+}
+
+/// `v` (SI, of dimension `d`) for a label: as written, with its SI value beside it where the
+/// two differ (`30 km/h (8.333333 m/s)`), else the SI value with its unit.
+fn as_written(x: &ast::Expr, v: f64, d: Dim) -> String {
+    let si = format!("{} {}", show(v), si_unit(d)).trim_end().to_string();
+    match written(x) {
+        Some(text) if text != si => format!("{text} ({si})"),
+        _ => si,
+    }
+}
+
 fn show_in(v: f64, d: Dim) -> String {
     if d.is_dimensionless() {
         show(v)
