@@ -2761,6 +2761,35 @@ impl<'a> Checker<'a> {
             self.missing_row_colon(label, "more of the header");
             return;
         }
+        // A header of the right terms in the wrong case (`nb nm ns z ...`): one diagnostic,
+        // not one per term.
+        let unknown: Vec<&ast::Ident> = t
+            .header
+            .iter()
+            .filter(|h| term_index(col_in, &h.name).is_none())
+            .collect();
+        let cased = |h: &&ast::Ident| {
+            col_in
+                .terms
+                .iter()
+                .any(|t| t.name.eq_ignore_ascii_case(&h.name))
+        };
+        if unknown.len() > 1 && unknown.iter().all(cased) {
+            let names: Vec<&str> = col_in.terms.iter().map(|t| t.name.as_str()).collect();
+            let span = Span::new(unknown[0].span.start, unknown[unknown.len() - 1].span.end);
+            self.err(
+                Diagnostic::new(
+                    r(span),
+                    format!("terms of `{}` in the wrong case", col_in.name),
+                )
+                .with_label(format!("{} of the header's terms", unknown.len()))
+                .with_hint(format!(
+                    "term names are case-sensitive: write them as declared, {}",
+                    names.join(" ")
+                )),
+            );
+            return;
+        }
         // Header: the column input's terms, each once.
         let mut cols: Vec<Option<usize>> = Vec::new();
         let mut col_seen: HashMap<usize, Span> = HashMap::new();
@@ -3206,14 +3235,28 @@ impl<'a> Checker<'a> {
         let delta_ki = fuzzy_ref(self, "delta_ki", gain_dims[1].1);
         let delta_kd = fuzzy_ref(self, "delta_kd", gain_dims[2].1);
         if c.kind == ast::ControllerKind::Pid {
-            for key in ["delta_kp", "delta_ki", "delta_kd"] {
-                if let Some(e) = entries.get(key) {
-                    self.err(
-                        Diagnostic::new(r(e.key.span), format!("`{key}` needs `fuzzy_pid`"))
-                            .with_label("gain tuning in a plain pid")
-                            .with_hint("write `fuzzy_pid yaw_moment { ... }`"),
-                    );
+            // One mistake, the block's keyword: one diagnostic, on the keyword, with every
+            // tuning setting it rules out.
+            let tuned: Vec<(&str, Span)> = ["delta_kp", "delta_ki", "delta_kd"]
+                .into_iter()
+                .filter_map(|key| entries.get(key).map(|e| (key, e.key.span)))
+                .collect();
+            if let Some(((first, _), rest)) = tuned.split_first() {
+                let settings = if rest.is_empty() {
+                    format!("`{first}`")
+                } else {
+                    "gain tuning".to_string()
+                };
+                let mut d = Diagnostic::new(
+                    head(c.span, c.kind.keyword()),
+                    format!("{settings} needs `fuzzy_pid`"),
+                )
+                .with_label("a plain `pid` has fixed gains")
+                .with_hint("write `fuzzy_pid yaw_moment { ... }`");
+                for (key, span) in &tuned {
+                    d = d.with_secondary(r(*span), format!("`{key}` tunes a gain"));
                 }
+                self.err(d);
             }
         }
         if self.errors.len() > before {
