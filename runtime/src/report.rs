@@ -691,7 +691,16 @@ pub fn write_report(
                 acts.then(|| peak_yaw_demand_ratio(run))
             })
             .collect();
-        write_scenario(&mut md, name, &rows, &demand, dir);
+        // How the delivered direct yaw moment went with the demanded one, per strategy that
+        // demands one.
+        let agreement: Vec<Option<f64>> = (0..per_scenario)
+            .map(|k| {
+                let run = &runs[plan.main[s * per_scenario + k]];
+                let acts = input.strategies[k].strategy.yaw_moment.is_some();
+                acts.then(|| yaw_moment_agreement(run)).flatten()
+            })
+            .collect();
+        write_scenario(&mut md, name, &rows, &demand, &agreement, dir);
         checks.extend(orderings(name, &rows));
     }
     if ablated {
@@ -1098,11 +1107,36 @@ fn fmt_bool(b: bool) -> &'static str {
     }
 }
 
+/// The correlation over the run between the yaw moment a strategy demanded (`mz_des`) and
+/// the direct yaw moment the wheels' longitudinal forces put on the body; `None` when either
+/// does not vary (no demand, or no run).
+pub fn yaw_moment_agreement(run: &Run) -> Option<f64> {
+    let pairs: Vec<(f64, f64)> = run
+        .trace
+        .samples
+        .iter()
+        .map(|s| (s.command.mz_des, s.direct_yaw_moment))
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .collect();
+    let n = pairs.len() as f64;
+    let (ma, mb) = pairs
+        .iter()
+        .fold((0.0, 0.0), |(sa, sb), (a, b)| (sa + a / n, sb + b / n));
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (a, b) in &pairs {
+        sab += (a - ma) * (b - mb);
+        saa += (a - ma) * (a - ma);
+        sbb += (b - mb) * (b - mb);
+    }
+    (saa > 0.0 && sbb > 0.0).then(|| sab / (saa * sbb).sqrt())
+}
+
 fn write_scenario(
     md: &mut String,
     name: &str,
     rows: &[(&str, &Metrics)],
     demand: &[Option<f64>],
+    agreement: &[Option<f64>],
     dir: &Path,
 ) {
     let _ = writeln!(md, "## {name}\n");
@@ -1134,6 +1168,22 @@ fn write_scenario(
             m.rms_yaw_moment,
             demand.map_or("—".to_string(), |d| format!("{d:.2}")),
             fmt_bool(m.completed),
+        );
+    }
+    // A moment against the demand is still a moment: say where RMS Mz measures one.
+    let opposed: Vec<String> = rows
+        .iter()
+        .zip(agreement)
+        .filter_map(|((label, _), r)| r.filter(|r| *r < 0.0).map(|r| format!("{label} {r:.2}")))
+        .collect();
+    if !opposed.is_empty() {
+        let _ = writeln!(
+            md,
+            "\nThe direct yaw moment went against the one demanded over this run (correlation of \
+             the two: {}), so RMS Mz here is the size of a moment that opposed the demand; the \
+             allocation's residual, what the wheels could not give of the force and moment \
+             asked for, is the `cmd_allocation_residual` column of `yawc sim --out`.",
+            opposed.join(", ")
         );
     }
     let by = |n: &str| rows.iter().find(|(l, _)| *l == n).map(|(_, m)| *m);
@@ -2261,6 +2311,55 @@ mod tests {
         assert!(md.contains("which this report does not have"), "{md}");
         assert!(!md.contains("shown for comparison"), "{md}");
         assert!(md.contains("binds only at a design μ below 0.33"), "{md}");
+    }
+
+    /// A run whose demanded and delivered yaw moments are `moments`.
+    fn run_of(moments: &[(f64, f64)]) -> Run {
+        let samples = moments
+            .iter()
+            .map(|&(demanded, delivered)| {
+                let mut s = sim::Sample::default();
+                s.command.mz_des = demanded;
+                s.direct_yaw_moment = delivered;
+                s
+            })
+            .collect();
+        Run {
+            trace: sim::Trace { samples },
+            metrics: Metrics::default(),
+        }
+    }
+
+    #[test]
+    fn the_yaw_moment_agreement_is_the_correlation_of_demand_and_delivery() {
+        let along = run_of(&[(0.0, 1.0), (100.0, 90.0), (200.0, 210.0)]);
+        assert!(yaw_moment_agreement(&along).is_some_and(|r| r > 0.99));
+        let against = run_of(&[(0.0, 0.0), (100.0, -90.0), (200.0, -210.0)]);
+        assert!(yaw_moment_agreement(&against).is_some_and(|r| r < -0.99));
+        // No demand: nothing to agree with.
+        assert_eq!(
+            yaw_moment_agreement(&run_of(&[(0.0, 5.0), (0.0, 7.0)])),
+            None
+        );
+        let rows = [
+            ("ordinary", &Metrics::default()),
+            ("adaptive", &Metrics::default()),
+        ];
+        let mut md = String::new();
+        let dir = std::env::temp_dir().join("yawc-no-plots-here");
+        write_scenario(
+            &mut md,
+            "dlc-dry",
+            &rows,
+            &[None, None],
+            &[Some(0.9), Some(-0.88)],
+            &dir,
+        );
+        assert!(
+            md.contains("correlation of the two: adaptive -0.88)"),
+            "{md}"
+        );
+        assert!(!md.contains("ordinary 0.90"), "{md}");
     }
 
     #[test]
