@@ -22,7 +22,7 @@
 //! Wheels are ordered fl fr rl rr ([`crate::WHEELS`]). Wheel torques are positive when driving and
 //! negative when braking regeneratively; regeneration fades out at standstill and the motors
 //! never drive a wheel backwards ([`motor::REGEN_FADE_SPEED`]). The slip angle α is positive when the contact patch
-//! slides left (the lateral force then points right, eq 10's sign); β = atan(v_y / v_x).
+//! slides left (the lateral force then points right, eq 10's sign); β = atan2(v_y, v_x), the direction of the CG's velocity (regularised below 0.5 m/s of speed).
 //! Cornering stiffnesses are positive (the convention of [`crate::kernels::reference`]).
 //! The sensors are ideal: true states and the true μ under each wheel, as the paper assumes of its
 //! observer; a_x, a_y and β̇ are the mean values over the last control period.
