@@ -2030,7 +2030,16 @@ impl<'a> Checker<'a> {
                                 format!("unknown defuzzifier `{other}`"),
                             )
                             .with_label("expected centroid or weighted_average")
-                            .maybe_hint(did_you_mean(other, ["centroid", "weighted_average"])),
+                            .maybe_hint(match other {
+                                "cog" | "coa" | "centre" | "center" => Some(
+                                    "the centre of gravity of the output set is `centroid`"
+                                        .to_string(),
+                                ),
+                                "wtaver" => Some(
+                                    "MATLAB's Sugeno `wtaver` is `weighted_average`".to_string(),
+                                ),
+                                _ => did_you_mean(other, ["centroid", "weighted_average"]),
+                            }),
                         ),
                     }
                 }
@@ -4052,6 +4061,11 @@ fn matlab_operator_hint(kind: ast::SettingKind, value: &str) -> Option<String> {
         (ast::SettingKind::And, "probor") => {
             Some("`and` is `min` or `product`; there is no `or` connective".into())
         }
+        (ast::SettingKind::Implication, "max") => Some(
+            "implication shapes each rule's consequent by its strength: `min` clips it, \
+             `product` scales it; `max` is how the shaped sets are combined (`aggregation max`)"
+                .into(),
+        ),
         _ => None,
     }
 }
