@@ -204,9 +204,19 @@ fn clamp_to_char(source: &str, mut offset: usize) -> usize {
     offset
 }
 
-/// The text of a line without its newline, tabs shown as 4 spaces.
+/// Where the text of a line starts: its first byte, after a leading byte-order mark on the
+/// first line (the mark is not text: no column counts it and no snippet shows it).
+fn line_start(source: &str, index: &LineIndex, line: usize) -> usize {
+    if line == 0 && source.starts_with('\u{feff}') {
+        '\u{feff}'.len_utf8()
+    } else {
+        index.starts[line]
+    }
+}
+
+/// The text of a line without its newline (or the first line's byte-order mark).
 fn line_text<'a>(source: &'a str, index: &LineIndex, line: usize) -> &'a str {
-    let start = index.starts[line];
+    let start = line_start(source, index, line);
     let end = index
         .starts
         .get(line + 1)
@@ -237,18 +247,27 @@ const MAX_SHOWN_WIDTH: usize = 200;
 /// How many columns of a long line are shown before its first marker.
 const WINDOW_LEAD: usize = 40;
 
+/// A span's start and end as shown: on a character boundary, and not inside the first line's
+/// byte-order mark.
+fn shown_span(source: &str, index: &LineIndex, span: &Range<usize>) -> (usize, usize) {
+    let start = clamp_to_char(source, span.start).max(line_start(source, index, 0));
+    let end = clamp_to_char(source, span.end.max(start)).max(start);
+    (start, end)
+}
+
 fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index: &LineIndex) {
-    let start = clamp_to_char(source, d.span.start);
-    let end = clamp_to_char(source, d.span.end.max(start));
+    let (start, end) = shown_span(source, index, &d.span);
     let line = index.line(start);
     let text = line_text(source, index, line);
-    let line_start = index.starts[line];
-    let col = source[line_start..start].chars().count() + 1;
+    let col = source[line_start(source, index, line)..start]
+        .chars()
+        .count()
+        + 1;
     let gutter = (line + 1).to_string().len().max(
         d.labels
             .iter()
             .map(|l| {
-                (index.line(clamp_to_char(source, l.span.start)) + 1)
+                (index.line(shown_span(source, index, &l.span).0) + 1)
                     .to_string()
                     .len()
             })
@@ -262,8 +281,7 @@ fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index:
     let mut snippets: Vec<(usize, usize, usize, char, Option<&str>)> =
         vec![(line, start, end, '^', d.primary_label.as_deref())];
     for l in &d.labels {
-        let s = clamp_to_char(source, l.span.start);
-        let e = clamp_to_char(source, l.span.end.max(s));
+        let (s, e) = shown_span(source, index, &l.span);
         snippets.push((index.line(s), s, e, '-', Some(l.message.as_str())));
     }
     // In source order, as rustc shows them: a label on an earlier line than the error (the
@@ -278,7 +296,7 @@ fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index:
         if total <= MAX_SHOWN_WIDTH {
             return (0, false, false);
         }
-        let ls = index.starts[ln];
+        let ls = line_start(source, index, ln);
         let first = snippets
             .iter()
             .filter(|sn| sn.0 == ln)
@@ -317,7 +335,7 @@ fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index:
                 if cut_right { "…" } else { "" }
             ));
         }
-        let ls = index.starts[ln];
+        let ls = line_start(source, index, ln);
         let t = line_text(source, index, ln);
         let before = width(&source[ls..s.max(ls)]);
         let line_end = ls + t.len();
@@ -430,5 +448,27 @@ mod tests {
             Some("did you mean `yaw_rate`?")
         );
         assert_eq!(did_you_mean("banana", ["vx", "yaw_rate"]), None);
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_not_a_column() {
+        let plain = "strategy 9x \"y\"\n";
+        let marked = format!("\u{feff}{plain}");
+        let at = |source: &str| {
+            let start = source.find("9x").unwrap();
+            Diagnostics::single(Diagnostic::new(start..start + 2, "bad name").with_label("here"))
+                .render("f.yaw", source)
+        };
+        let shown = at(&marked);
+        assert_eq!(shown, at(plain));
+        assert!(shown.contains("--> f.yaw:1:10\n"), "{shown}");
+        assert!(shown.contains("1 | strategy 9x"), "{shown}");
+        assert!(shown.contains("  |          ^^ here"), "{shown}");
+        assert!(!shown.contains('\u{feff}'), "{shown}");
+        // A span that starts inside the mark is shown at the first column.
+        let inside =
+            Diagnostics::single(Diagnostic::new(1..4, "at the start")).render("f.yaw", &marked);
+        assert!(inside.contains("--> f.yaw:1:1\n"), "{inside}");
+        assert!(!inside.contains('\u{feff}'), "{inside}");
     }
 }
