@@ -220,12 +220,38 @@ fn syntax_error(source: &str, map: &Compact, e: pest::error::Error<Rule>) -> Dia
             join_or(&expected)
         )
     };
+    if expected.contains(&"a quoted string") && unterminated_string(source, pos) {
+        return Diagnostics::single(
+            Diagnostic::new(pos..pos + 1, "unterminated string")
+                .with_label("this string is not closed on its line")
+                .with_hint("strings end on the same line: add the closing `\"`"),
+        );
+    }
     let hint = syntax_hint(source, pos, &found, &expected);
     Diagnostics::single(
         Diagnostic::new(pos..end, message)
             .with_label("not expected here")
             .maybe_hint(hint),
     )
+}
+
+/// Whether a `"` at `pos` opens a string that its line does not close (a `\"` inside does
+/// not close it).
+fn unterminated_string(source: &str, pos: usize) -> bool {
+    let Some(rest) = source[pos..].strip_prefix('"') else {
+        return false;
+    };
+    let mut chars = rest.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' => return false,
+            '\n' => return true,
+            // An escape takes the next character with it (the guard consumes it).
+            '\\' if chars.next().is_none_or(|c| c == '\n') => return true,
+            _ => {}
+        }
+    }
+    true
 }
 
 /// The words that open a top-level item.
