@@ -325,6 +325,11 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
                 .into(),
         );
     }
+    if found == "," {
+        if let Some(hint) = decimal_comma_hint(source, pos) {
+            return Some(hint);
+        }
+    }
     if found.starts_with(';') && in_schedule(source, pos) {
         return Some("schedule entries are separated by `,`, not `;`".into());
     }
@@ -352,6 +357,82 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
         );
     }
     None
+}
+
+/// A `,` between two digits (`0,54`) is a decimal comma: where a syntax error is at such a
+/// comma, or at a `,` after one on its line (`over [0,1, 1,0]` fails after `[0,1`), the hint
+/// writes the line's numbers with a point.
+fn decimal_comma_hint(source: &str, pos: usize) -> Option<String> {
+    let line_start = source[..pos].rfind('\n').map_or(0, |n| n + 1);
+    let line_end = source[pos..].find('\n').map_or(source.len(), |n| pos + n);
+    let b = source.as_bytes();
+    // The line's code: up to a comment, skipping strings.
+    let mut commas = Vec::new();
+    let mut i = line_start;
+    let mut in_string = false;
+    while i < line_end {
+        match b[i] {
+            b'\\' if in_string => i += 1,
+            b'"' => in_string = !in_string,
+            b'#' if !in_string => break,
+            b',' if !in_string
+                && i > line_start
+                && b[i - 1].is_ascii_digit()
+                && b.get(i + 1).is_some_and(u8::is_ascii_digit) =>
+            {
+                commas.push(i);
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    if !commas.iter().any(|&c| c <= pos) {
+        return None;
+    }
+    let written: Vec<String> = commas
+        .iter()
+        .map(|&c| {
+            let whole = source[line_start..c]
+                .bytes()
+                .rev()
+                .take_while(u8::is_ascii_digit)
+                .count();
+            let digits = source[c + 1..line_end]
+                .bytes()
+                .take_while(u8::is_ascii_digit)
+                .count();
+            let mut end = c + 1 + digits;
+            // An exponent belongs to the number: `1,5e4` is `1.5e4`.
+            let rest = &source.as_bytes()[end..line_end];
+            if let [b'e' | b'E', more @ ..] = rest {
+                let sign = usize::from(matches!(more.first(), Some(b'+' | b'-')));
+                let exponent = more[sign..]
+                    .iter()
+                    .take_while(|c| c.is_ascii_digit())
+                    .count();
+                if exponent > 0 {
+                    end += 1 + sign + exponent;
+                }
+            }
+            let thousands = digits == 3 && end == c + 4;
+            let number = format!("{}.{}", &source[c - whole..c], &source[c + 1..end]);
+            if thousands {
+                format!(
+                    "`{number}` (or `{}{}`, without a thousands separator)",
+                    &source[c - whole..c],
+                    &source[c + 1..end]
+                )
+            } else {
+                format!("`{number}`")
+            }
+        })
+        .collect();
+    let written: Vec<&str> = written.iter().map(String::as_str).collect();
+    Some(format!(
+        "decimal comma{}? write {}",
+        if written.len() > 1 { "s" } else { "" },
+        join_and(&written)
+    ))
 }
 
 /// Whether `pos` is inside the `{ ... }` of a schedule: the innermost open bracket is a `{`
@@ -458,6 +539,14 @@ fn open_before(source: &str, pos: usize) -> Vec<(usize, u8)> {
 /// How many `(`, `[`, `{` are still open at the end of the text (strings and comments skipped).
 fn open_brackets(source: &str) -> usize {
     open_before(source, source.len()).len()
+}
+
+fn join_and(items: &[&str]) -> String {
+    match items {
+        [] => String::new(),
+        [one] => (*one).to_string(),
+        [init @ .., last] => format!("{} and {}", init.join(", "), last),
+    }
 }
 
 fn join_or(items: &[&str]) -> String {
