@@ -330,6 +330,11 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
             return Some(hint);
         }
     }
+    if found == "(" && expected.contains(&"an operator") {
+        if let Some(hint) = spaced_call_hint(source, pos) {
+            return Some(hint);
+        }
+    }
     if found.starts_with(';') && in_schedule(source, pos) {
         return Some("schedule entries are separated by `,`, not `;`".into());
     }
@@ -357,6 +362,62 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
         );
     }
     None
+}
+
+/// The built-in functions (the checker's table, and `sum` over the wheels).
+const FUNCTIONS: &[&str] = &[
+    "min", "max", "abs", "sgn", "sqrt", "atan", "atan2", "sin", "cos", "tan", "exp", "clamp", "sum",
+];
+
+/// A `(` after a space after a function's or a schedule's name (`B1 (mu)`): the call was
+/// written with a space, which makes the name a value and the bracket a second one.
+fn spaced_call_hint(source: &str, pos: usize) -> Option<String> {
+    let before = &source[..pos];
+    let name_end = before.trim_end_matches([' ', '\t']).len();
+    if name_end == pos {
+        return None;
+    }
+    let name_start = before[..name_end]
+        .rfind(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .map_or(0, |n| n + 1);
+    let name = &before[name_start..name_end];
+    let is_schedule = || {
+        source.split('\n').any(|line| {
+            line.trim_start()
+                .strip_prefix("schedule")
+                .filter(|rest| rest.starts_with([' ', '\t']))
+                .is_some_and(|rest| {
+                    let rest = rest.trim_start();
+                    rest.strip_prefix(name).is_some_and(|after| {
+                        !after.starts_with(|c: char| c.is_ascii_alphanumeric() || c == '_')
+                    })
+                })
+        })
+    };
+    if name.is_empty() || !(FUNCTIONS.contains(&name) || is_schedule()) {
+        return None;
+    }
+    // The arguments as written, up to the matching `)` on the line.
+    let line_end = source[pos..].find('\n').map_or(source.len(), |n| pos + n);
+    let mut depth = 0usize;
+    let close = source[pos..line_end].char_indices().find_map(|(i, c)| {
+        match c {
+            '(' => depth += 1,
+            ')' => {
+                depth -= 1;
+                if depth == 0 {
+                    return Some(pos + i);
+                }
+            }
+            _ => {}
+        }
+        None
+    });
+    let call = match close {
+        Some(close) => format!("{name}{}", &source[pos..=close]),
+        None => format!("{name}(...)"),
+    };
+    Some(format!("a call takes no space before `(`: write `{call}`"))
 }
 
 /// A `,` between two digits (`0,54`) is a decimal comma: where a syntax error is at such a
