@@ -335,6 +335,9 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
             return Some(hint);
         }
     }
+    if let Some(hint) = multiplication_sign_hint(source, pos, found) {
+        return Some(hint);
+    }
     if found.starts_with(';') && in_schedule(source, pos) {
         return Some("schedule entries are separated by `,`, not `;`".into());
     }
@@ -362,6 +365,48 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
         );
     }
     None
+}
+
+/// The multiplication signs of typeset formulas and units (`N·m`, `2 × 3`).
+const MULTIPLICATION_SIGNS: &[char] = &['·', '⋅', '∙', '×'];
+
+/// A typeset multiplication sign: units and products are written with `*`. The hint respells
+/// the whole token around it (`N·m·s/rad` → `N*m*s/rad`).
+fn multiplication_sign_hint(source: &str, pos: usize, found: &str) -> Option<String> {
+    if !found.starts_with(MULTIPLICATION_SIGNS) {
+        return None;
+    }
+    let part = |c: char| {
+        c.is_ascii_alphanumeric() || "_^*/().-".contains(c) || MULTIPLICATION_SIGNS.contains(&c)
+    };
+    let start = source[..pos]
+        .char_indices()
+        .rev()
+        .take_while(|&(_, c)| part(c))
+        .last()
+        .map_or(pos, |(i, _)| i);
+    let end = source[pos..]
+        .char_indices()
+        .find(|&(_, c)| !part(c))
+        .map_or(source.len(), |(i, _)| pos + i);
+    let token = &source[start..end];
+    let respelt: String = token
+        .chars()
+        .map(|c| {
+            if MULTIPLICATION_SIGNS.contains(&c) {
+                '*'
+            } else {
+                c
+            }
+        })
+        .collect();
+    Some(if token.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        format!("write units with `*`: `{respelt}`")
+    } else if respelt == "*" {
+        "multiply with `*`".to_string()
+    } else {
+        format!("multiply with `*`: `{respelt}`")
+    })
 }
 
 /// The built-in functions (the checker's table, and `sum` over the wheels).
