@@ -335,6 +335,9 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
             return Some(hint);
         }
     }
+    if let Some(hint) = greek_name_hint(source, pos) {
+        return Some(hint);
+    }
     if let Some(hint) = multiplication_sign_hint(source, pos, found) {
         return Some(hint);
     }
@@ -365,6 +368,62 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
         );
     }
     None
+}
+
+/// Greek letters of the formulas (the paper's, and the IR's documentation) and the names the
+/// language spells them with; `γ` is the yaw rate there.
+const GREEK: &[(char, &str)] = &[
+    ('μ', "mu"),
+    ('µ', "mu"), // the micro sign, which keyboards give for μ
+    ('β', "beta"),
+    ('γ', "yaw_rate"),
+    ('δ', "delta"),
+    ('ω', "omega"),
+    ('α', "alpha"),
+    ('π', "pi"),
+];
+
+/// A name written with a Greek letter (`μ`, `β̇`, `γ_des`, `ω.fl`): the hint gives the
+/// language's spelling when that is a signal or a constant.
+fn greek_name_hint(source: &str, pos: usize) -> Option<String> {
+    let word: Vec<char> = source[pos..]
+        .chars()
+        .take_while(|&c| c.is_alphanumeric() || c == '_' || c == '.' || c == '\u{307}')
+        .take(40)
+        .collect();
+    if !word.iter().any(|c| GREEK.iter().any(|g| g.0 == *c)) {
+        return None;
+    }
+    // Spelt as is, and with a `_` after a letter that runs into the next (`δf` → `delta_f`).
+    let spell = |joined: bool| -> String {
+        let mut out = String::new();
+        for (i, &c) in word.iter().enumerate() {
+            if c == '\u{307}' {
+                out.push_str("_dot");
+            } else if let Some(&(_, name)) = GREEK.iter().find(|g| g.0 == c) {
+                out.push_str(name);
+                if joined && word.get(i + 1).is_some_and(char::is_ascii_alphanumeric) {
+                    out.push('_');
+                }
+            } else {
+                out.push(c);
+            }
+        }
+        out
+    };
+    let known = |name: &str| {
+        let per_wheel = name.split_once('.').is_some_and(|(signal, wheel)| {
+            ["fz", "mu", "omega", "alpha"].contains(&signal)
+                && crate::ir::Wheel::ALL.iter().any(|w| w.name() == wheel)
+        });
+        per_wheel
+            || ["g", "pi"].contains(&name)
+            || crate::ir::Signal::ALL.iter().any(|s| s.name() == name)
+    };
+    [spell(false), spell(true)]
+        .into_iter()
+        .find(|name| known(name))
+        .map(|name| format!("write `{name}`"))
 }
 
 /// The multiplication signs of typeset formulas and units (`N·m`, `2 × 3`).
@@ -671,7 +730,8 @@ fn token_at(source: &str, pos: usize) -> String {
         None => String::new(),
         Some(c) if c.is_alphanumeric() || c == '_' || c == '.' => rest
             .chars()
-            .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '.')
+            // A combining dot above belongs to its letter (`β̇`).
+            .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '.' || *c == '\u{307}')
             .take(40)
             .collect(),
         Some(c) => c.to_string(),
