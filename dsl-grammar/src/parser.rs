@@ -752,7 +752,8 @@ fn describe(rule: Rule) -> Option<&'static str> {
         | Rule::unit_group
         | Rule::bad_unit
         | Rule::bad_unit_factor
-        | Rule::range_unit => "a unit",
+        | Rule::range_unit
+        | Rule::bad_range_unit => "a unit",
         Rule::expr | Rule::path | Rule::paren => "an expression",
         Rule::call_args => "`(`",
         Rule::wheel_ref => "`.`",
