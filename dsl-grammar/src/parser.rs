@@ -362,12 +362,75 @@ fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Opti
         }
     }
     if expected.contains(&"an operator") && found.starts_with(|c: char| c.is_ascii_digit()) {
-        return Some(
-            "two values in a row: separate schedule entries with `,` and statements with a newline or `;`"
-                .into(),
-        );
+        return Some(two_values_hint(source, pos, found));
     }
     None
+}
+
+/// The vehicle parameters that take a block, with the block's keys.
+const BLOCK_KEYS: &[(&str, &str)] = &[
+    ("cornering_stiffness", "front ...; rear ..."),
+    ("motor", "peak_torque ...; peak_power ...; max_speed ..."),
+];
+
+/// A number where an operator or the end of a statement belongs: what the two values in a row
+/// are depends on where they are.
+fn two_values_hint(source: &str, pos: usize, found: &str) -> String {
+    if in_schedule(source, pos) {
+        return "two values in a row: separate schedule entries with `,`".into();
+    }
+    // The words that start the statement (`cornering_stiffness front`, `xi`, `limit yaw_rate`).
+    let statement_start = source[..pos].rfind(['\n', ';', '{']).map_or(0, |n| n + 1);
+    let words: Vec<&str> = source[statement_start..pos]
+        .split_whitespace()
+        .take_while(|w| {
+            w.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+                && w.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        })
+        .collect();
+    if let Some((key, keys)) = words
+        .first()
+        .and_then(|first| BLOCK_KEYS.iter().find(|(k, _)| k == first))
+    {
+        return format!("`{key}` takes a block: `{key} {{ {keys} }}`");
+    }
+    // `xi 0.01 1/N^2`: a unit that starts with a number.
+    let after = &source[pos + found.len()..];
+    let unit_hint = after
+        .strip_prefix('/')
+        .filter(|_| found == "1")
+        .map(|unit| {
+            let unit: String = unit
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || "_*/^-()".contains(*c))
+                .collect();
+            let negated = match unit.split_once('^') {
+                None if unit.chars().all(|c| c.is_ascii_alphabetic()) => Some(format!("{unit}^-1")),
+                Some((name, power))
+                    if name.chars().all(|c| c.is_ascii_alphabetic())
+                        && !power.is_empty()
+                        && power.chars().all(|c| c.is_ascii_digit()) =>
+                {
+                    Some(format!("{name}^-{power}"))
+                }
+                _ => None,
+            };
+            match negated {
+                Some(n) => format!("; a unit starts with a unit's name: `1/{unit}` is `{n}`"),
+                None => "; a unit starts with a unit's name, e.g. `s^-1` for 1/s".to_string(),
+            }
+        });
+    let unit_hint = unit_hint.unwrap_or_default();
+    if words.is_empty() || words.len() == 1 && is_reserved_word(words[0]) {
+        format!(
+            "two values in a row: is an operator missing between them, or a newline or `;` before the second?{unit_hint}"
+        )
+    } else {
+        format!(
+            "two values in a row: `{}` takes one value{unit_hint}",
+            words.join(" ")
+        )
+    }
 }
 
 /// Greek letters of the formulas (the paper's, and the IR's documentation) and the names the
