@@ -205,6 +205,28 @@ fn errors_exit_1_with_a_message() {
             "{}",
             text(&negative.stderr)
         );
+        // Not a number (a decimal comma, with or without a sign): yawc's message and exit
+        // code, as for a number out of range, not clap's usage error.
+        for value in ["0,2", "-0,2"] {
+            let comma = yawc(&["--scenario", "dlc-mu-split", flag, value], files);
+            assert_eq!(comma.status.code(), Some(1), "{flag} {value}");
+            assert!(
+                text(&comma.stderr).contains(&format!(
+                    "error: invalid {flag} `{value}`: expected a number such as 0.2"
+                )),
+                "{}",
+                text(&comma.stderr)
+            );
+        }
+        let missing = yawc(&["--scenario", "dlc-mu-split", flag, "--json"], files);
+        assert_eq!(missing.status.code(), Some(1), "{flag}");
+        assert!(
+            text(&missing.stderr).contains(&format!(
+                "{flag} needs a value, e.g. {flag} 0.2; it got the option `--json` instead"
+            )),
+            "{}",
+            text(&missing.stderr)
+        );
     }
 
     let engine = yawc(&["--scenario", "dlc-dry", "--engine", "warp"], files);

@@ -39,11 +39,14 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true)]
     pub speed: Option<String>,
     /// Override the low adhesion coefficient of the scenario.
-    #[arg(long, allow_negative_numbers = true)]
-    pub mu_low: Option<f64>,
+    // Text, parsed and range-checked by yawc, so that bad input (`0,2`, `-0.2`, `-0,2`) gets
+    // yawc's message and exit code rather than clap's; hyphen values pass through as for
+    // `--speed`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub mu_low: Option<String>,
     /// Override the high adhesion coefficient of the scenario.
-    #[arg(long, allow_negative_numbers = true)]
-    pub mu_high: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    pub mu_high: Option<String>,
     /// Run the interpreter (`interp`) or the compiled-in generated controller (`generated`).
     #[arg(long, default_value = "interp")]
     pub engine: String,
@@ -106,8 +109,16 @@ fn execute(args: &Args) -> Result<(), String> {
         .transpose()?;
     let overrides = Overrides {
         speed: args.speed.as_deref().map(parse_speed).transpose()?,
-        mu_low: args.mu_low,
-        mu_high: args.mu_high,
+        mu_low: args
+            .mu_low
+            .as_deref()
+            .map(|t| parse_mu("mu-low", t))
+            .transpose()?,
+        mu_high: args
+            .mu_high
+            .as_deref()
+            .map(|t| parse_mu("mu-high", t))
+            .transpose()?,
         driver,
     };
     let scenario =
@@ -129,8 +140,8 @@ fn execute(args: &Args) -> Result<(), String> {
                     e.beyond_motors().unwrap_or_default()
                 )
             }
-            // The other overrides are plain numbers: name them as flags, as clap does, in a
-            // short form (`5`, `0.2`, `1e308` rather than its 309 digits).
+            // The μ overrides as they were typed; any other in a short form (`5`, `0.2`,
+            // `1e308` rather than its 309 digits).
             (
                 sim::ScenarioError::InvalidOverride {
                     what,
@@ -138,7 +149,15 @@ fn execute(args: &Args) -> Result<(), String> {
                     expected,
                 },
                 _,
-            ) => format!("invalid --{what} `{}`: {expected}", short_number(value)),
+            ) => {
+                let typed = match what {
+                    "mu-low" => args.mu_low.clone(),
+                    "mu-high" => args.mu_high.clone(),
+                    _ => None,
+                };
+                let shown = typed.unwrap_or_else(|| short_number(value));
+                format!("invalid --{what} `{shown}`: {expected}")
+            }
             (e, _) => e.to_string(),
         })?;
     if driver.is_some() && !matches!(scenario.steering, sim::Steering::Preview(_)) {
@@ -191,6 +210,19 @@ fn short_number(x: f64) -> String {
     } else {
         format!("{x:?}")
     }
+}
+
+/// Parses the value of `--mu-low` or `--mu-high` (`what`); the scenario checks its range.
+fn parse_mu(what: &str, text: &str) -> Result<f64, String> {
+    // Hyphen values pass through, so a forgotten value lets the next option through.
+    if text.starts_with("--") {
+        return Err(format!(
+            "--{what} needs a value, e.g. --{what} 0.2; it got the option `{text}` instead"
+        ));
+    }
+    text.trim()
+        .parse()
+        .map_err(|_| format!("invalid --{what} `{text}`: expected a number such as 0.2"))
 }
 
 /// Parses `70km/h`, `70 km/h` or `19.4m/s` into m/s.
