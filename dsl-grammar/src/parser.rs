@@ -291,6 +291,7 @@ fn is_reserved_word(word: &str) -> bool {
 
 fn syntax_hint(source: &str, pos: usize, found: &str, expected: &[&str]) -> Option<String> {
     let before_is_blank = source[..pos]
+        .trim_start_matches('\u{feff}')
         .lines()
         .all(|line| line.trim().is_empty() || line.trim_start().starts_with('#'));
     if before_is_blank && found != "strategy" {
@@ -679,7 +680,17 @@ fn unclosed_hint(source: &str, pos: usize, found: &str) -> Option<String> {
     let open = open_before(source, pos);
     let &(at, bracket) = open.last()?;
     let line_of = |offset: usize| source[..offset].matches('\n').count() + 1;
-    let column_of = |offset: usize| offset - source[..offset].rfind('\n').map_or(0, |n| n + 1) + 1;
+    // Counted as the renderer counts: in characters, after a byte-order mark.
+    let column_of = |offset: usize| {
+        let line_start = source[..offset].rfind('\n').map_or(0, |n| n + 1);
+        let line = &source[line_start..offset];
+        let line = if line_start == 0 {
+            line.trim_start_matches('\u{feff}')
+        } else {
+            line
+        };
+        line.chars().count() + 1
+    };
     let first_word_at = |offset: usize| -> &str {
         let line_start = source[..offset].rfind('\n').map_or(0, |n| n + 1);
         source[line_start..]
@@ -1714,6 +1725,20 @@ impl Builder<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn hints_do_not_count_a_byte_order_mark() {
+        let hint = |src: &str| parse(src).unwrap_err().as_slice()[0].hint.clone();
+        let plain = "strategy u \"x\" vehicle { mass 1 kg\nschedule S(mu) { 0.2 => 1 }\n";
+        let marked = format!("\u{feff}{plain}");
+        assert_eq!(hint(&marked), hint(plain));
+        assert!(hint(plain).unwrap().contains("line 1, column 24"));
+        let headless = "\u{feff}vehicle {}\n";
+        assert_eq!(
+            hint(headless).as_deref(),
+            Some("a strategy file starts with `strategy NAME \"description\"`")
+        );
+    }
 
     #[test]
     fn deep_brackets_are_a_diagnostic_not_a_crash() {
