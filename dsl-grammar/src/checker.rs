@@ -145,7 +145,8 @@ fn wheel_signal_dim(s: WheelSignal) -> Dim {
     }
 }
 
-const FUNCS: [(&str, Func); 12] = [
+/// The built-in functions by name (`sum` over the wheels is apart: it takes a signal's name).
+pub(crate) const FUNCS: [(&str, Func); 12] = [
     ("min", Func::Min),
     ("max", Func::Max),
     ("abs", Func::Abs),
@@ -3664,7 +3665,9 @@ impl<'a> Checker<'a> {
                             format!("`demand_weight` needs 2 components, found {}", xs.len()),
                         )
                         .with_label("W_v is the diagonal for [fx_des, mz_des]")
-                        .with_hint("write `[traction weight, yaw-moment weight]`"),
+                        .with_hint(decimal_comma(xs).unwrap_or_else(|| {
+                            "write `[traction weight, yaw-moment weight]`".to_string()
+                        })),
                     );
                     return None;
                 }
@@ -3935,6 +3938,32 @@ fn probe_points(breakpoints: &[f64], values: &[Vec<f64>]) -> Vec<f64> {
 }
 
 /// A value in a dimension for messages: `10 m/s`, or the bare number when dimensionless.
+/// Two bare numbers of a vector with nothing but the separator between them (`[0,5, 1]`): a
+/// decimal comma read as two components, and the hint to write the number with a point.
+fn decimal_comma(xs: &[ast::Expr]) -> Option<String> {
+    xs.windows(2)
+        .find_map(|pair| match (&pair[0].kind, &pair[1].kind) {
+            (
+                ExprKind::Number {
+                    text: whole,
+                    unit: None,
+                    ..
+                },
+                ExprKind::Number {
+                    text: fraction,
+                    unit: None,
+                    ..
+                },
+            ) if pair[0].span.end + 1 == pair[1].span.start
+                && whole.bytes().all(|b| b.is_ascii_digit())
+                && fraction.bytes().all(|b| b.is_ascii_digit()) =>
+            {
+                Some(format!("decimal comma? write `{whole}.{fraction}`"))
+            }
+            _ => None,
+        })
+}
+
 /// A literal with a unit as the user wrote it (`60 km/h`, `-95 kN/rad`); `None` for anything
 /// else (a bare number or an expression, whose SI value says as much).
 fn written(x: &ast::Expr) -> Option<String> {

@@ -532,11 +532,6 @@ fn multiplication_sign_hint(source: &str, pos: usize, found: &str) -> Option<Str
     })
 }
 
-/// The built-in functions (the checker's table, and `sum` over the wheels).
-const FUNCTIONS: &[&str] = &[
-    "min", "max", "abs", "sgn", "sqrt", "atan", "atan2", "sin", "cos", "tan", "exp", "clamp", "sum",
-];
-
 /// A `(` after a space after a function's or a schedule's name (`B1 (mu)`): the call was
 /// written with a space, which makes the name a value and the bracket a second one.
 fn spaced_call_hint(source: &str, pos: usize) -> Option<String> {
@@ -562,7 +557,8 @@ fn spaced_call_hint(source: &str, pos: usize) -> Option<String> {
                 })
         })
     };
-    if name.is_empty() || !(FUNCTIONS.contains(&name) || is_schedule()) {
+    let builtin = name == "sum" || crate::checker::FUNCS.iter().any(|(f, _)| *f == name);
+    if name.is_empty() || !(builtin || is_schedule()) {
         return None;
     }
     // The arguments as written, up to the matching `)` on the line.
