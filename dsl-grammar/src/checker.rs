@@ -2801,6 +2801,7 @@ impl<'a> Checker<'a> {
             return;
         }
         // Header: the column input's terms, each once.
+        let mut unknown_heads: Vec<&ast::Ident> = Vec::new();
         let mut cols: Vec<Option<usize>> = Vec::new();
         let mut col_seen: HashMap<usize, Span> = HashMap::new();
         for h in &t.header {
@@ -2824,11 +2825,17 @@ impl<'a> Checker<'a> {
                     cols.push(Some(k));
                 }
                 None => {
-                    self.unknown_term(h, &col_in.name, &col_in.terms);
+                    unknown_heads.push(h);
                     cols.push(None);
                 }
             }
         }
+        self.unknown_terms(
+            &unknown_heads,
+            &col_in.name,
+            &col_in.terms,
+            "the header uses",
+        );
         if col_in.terms.len() != t.header.len() && self.errors.len() == before {
             let missing: Vec<&str> = col_in
                 .terms
@@ -2867,6 +2874,10 @@ impl<'a> Checker<'a> {
         }
         let mut row_seen: HashMap<usize, Span> = HashMap::new();
         let mut unknown_outputs: HashSet<&str> = HashSet::new();
+        // The first cell of each output name the output does not have, and the row labels the
+        // row input does not have.
+        let mut unknown_cells: Vec<&ast::Ident> = Vec::new();
+        let mut unknown_rows: Vec<&ast::Ident> = Vec::new();
         for row in &t.rows {
             let rk = match term_index(row_in, &row.label.name) {
                 Some(k) => {
@@ -2886,7 +2897,7 @@ impl<'a> Checker<'a> {
                     Some(k)
                 }
                 None => {
-                    self.unknown_term(&row.label, &row_in.name, &row_in.terms);
+                    unknown_rows.push(&row.label);
                     None
                 }
             };
@@ -2930,7 +2941,7 @@ impl<'a> Checker<'a> {
                 let Some(out) = ir_output.terms.iter().position(|t| t.name == cell.name) else {
                     // Once per name: a term set that lacks it is one mistake, not one a cell.
                     if unknown_outputs.insert(cell.name.as_str()) {
-                        self.unknown_term(cell, &ir_output.name, &ir_output.terms);
+                        unknown_cells.push(cell);
                     }
                     continue;
                 };
@@ -2959,6 +2970,18 @@ impl<'a> Checker<'a> {
                 });
             }
         }
+        self.unknown_terms(
+            &unknown_rows,
+            &row_in.name,
+            &row_in.terms,
+            "the row labels use",
+        );
+        self.unknown_terms(
+            &unknown_cells,
+            &ir_output.name,
+            &ir_output.terms,
+            "the cells use",
+        );
         let missing: Vec<&str> = row_in
             .terms
             .iter()
@@ -3009,6 +3032,57 @@ impl<'a> Checker<'a> {
             .with_label(format!("without it, this row is read as {read_as}"))
             .with_hint(format!("write `{}:` at the start of the row", label.name)),
         );
+    }
+
+    /// The names of `ids` (first uses, one per name) that `var` has no term of: one of them
+    /// is [`Checker::unknown_term`]; several are one mistake in the term set (three terms
+    /// declared for a table written with seven), so one diagnostic names them all, at the
+    /// first, saying where in the table they are (`part`: `the header uses`).
+    fn unknown_terms(&mut self, ids: &[&ast::Ident], var: &str, terms: &[ir::Term], part: &str) {
+        let [first, rest @ ..] = ids else {
+            return;
+        };
+        if rest.is_empty() || terms.is_empty() {
+            self.unknown_term(first, var, terms);
+            return;
+        }
+        let names: Vec<String> = ids.iter().map(|id| format!("`{}`", id.name)).collect();
+        let declared: Vec<&str> = terms.iter().map(|t| t.name.as_str()).collect();
+        // A misspelling among them still gets its correction (`ZZ` may be `Z`).
+        let near: Vec<String> = ids
+            .iter()
+            // One letter is one edit from every other: no guess for those.
+            .filter(|id| id.name.chars().count() > 1)
+            .filter_map(|id| {
+                let nearest = declared
+                    .iter()
+                    .find(|t| did_you_mean(&id.name, [**t]).is_some())?;
+                did_you_mean(&id.name, declared.iter().copied())
+                    .map(|_| format!("`{}` may be `{nearest}`", id.name))
+            })
+            .collect();
+        let near = if near.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", near.join(", "))
+        };
+        let mut d = Diagnostic::new(
+            r(first.span),
+            format!(
+                "{part} {} terms `{var}` does not have: {}",
+                names.len(),
+                names.join(", ")
+            ),
+        )
+        .with_label(format!("not a term of `{var}`"))
+        .with_hint(format!(
+            "the terms of `{var}` are {}: declare the others, or use these{near}",
+            declared.join(" ")
+        ));
+        for id in rest {
+            d = d.with_secondary(r(id.span), format!("nor is `{}`", id.name));
+        }
+        self.err(d);
     }
 
     fn unknown_term(&mut self, id: &ast::Ident, var: &str, terms: &[ir::Term]) {
