@@ -285,5 +285,14 @@ fn fmt_replaces_a_file_whole_or_not_at_all() {
         assert!(std::fs::symlink_metadata(&link).unwrap().is_symlink());
         let mode = std::fs::metadata(&small).unwrap().permissions().mode();
         assert_eq!(mode & 0o777, 0o640);
+        // A file with another hard link is rewritten in place, so both names see the layout.
+        let linked = write(dir, "linked.yaw", b"strategy s \"\"\nlet  a = 1\n");
+        let other = dir.join("other-name.yaw");
+        std::fs::hard_link(&linked, &other).unwrap();
+        assert_eq!(yawc(&["fmt", &linked]).status.code(), Some(0));
+        assert_eq!(
+            std::fs::read_to_string(&other).unwrap(),
+            "strategy s \"\"\n\nlet a = 1\n"
+        );
     }
 }

@@ -554,6 +554,15 @@ impl<'a> Checker<'a> {
         self.expect_dim_or(e, got, expected, what, None)
     }
 
+    /// The dimension of the constant `x`, with no diagnostic (those of `x` are its setting's
+    /// own, reported where it is read).
+    fn probe_dim(&mut self, x: &'a ast::Expr) -> Dim {
+        let before = self.errors.len();
+        let (_, d) = self.expr(x, Stage::Const);
+        self.errors.truncate(before);
+        d
+    }
+
     /// [`Checker::expect_dim`] with `hint` for an expression that is not a literal.
     fn expect_dim_or(
         &mut self,
@@ -3426,24 +3435,35 @@ impl<'a> Checker<'a> {
             Some(x) => {
                 let before = self.errors.len();
                 let (e, d) = self.expr(x, stage);
-                let (expected, what, hint) = if stage == Stage::YawError {
-                    (
+                // A wrong error makes every gain look wrong: its diagnostic is the one, and
+                // the gains are not checked against it. The yaw-rate error is in 1/s. A speed
+                // error may carry a gain (`(vx_des - vx) * G(vx)`, LANGUAGE.md): it is wrong
+                // only when `kp` is written for a speed difference and not for it.
+                let wrong = if self.errors.len() > before {
+                    true
+                } else if stage == Stage::YawError {
+                    !self.expect_dim_or(
+                        x,
+                        d,
                         Dim::PER_S,
                         "the yaw-rate error",
-                        "the yaw-rate error compares yaw rates, e.g. `yaw_rate_des - yaw_rate_nominal`",
+                        Some("the yaw-rate error compares yaw rates, e.g. `yaw_rate_des - yaw_rate_nominal`"),
                     )
                 } else {
-                    (
-                        Dim::M_PER_S,
-                        "the speed error",
-                        "the speed error compares speeds, e.g. `vx_des - vx`",
-                    )
+                    let kp = expr_of("kp").map(|k| self.probe_dim(k));
+                    let for_speed = kp.is_some_and(|k| {
+                        k.is_known() && k.fits(out_dim.per(Dim::M_PER_S)) && !k.fits(out_dim.per(d))
+                    });
+                    for_speed
+                        && !self.expect_dim_or(
+                            x,
+                            d,
+                            Dim::M_PER_S,
+                            "the speed error",
+                            Some("`kp` is written for a speed difference, e.g. `vx_des - vx`"),
+                        )
                 };
-                // A wrong error makes every gain look wrong: its diagnostic is the one, and
-                // the gains are not checked against it.
-                if self.errors.len() > before
-                    || !self.expect_dim_or(x, d, expected, what, Some(hint))
-                {
+                if wrong {
                     (e, Dim::Any)
                 } else {
                     (e, d)
