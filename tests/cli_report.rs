@@ -290,3 +290,45 @@ fn a_report_of_named_files_says_only_what_it_has() {
     }
     assert_eq!(plots, 24);
 }
+
+/// `--ablation` compares variants with the strategy named `adaptive`: without one, with
+/// adaptive itself as a variant, or with a variant given twice, it is bad input (exit 1, a
+/// message, no report).
+#[test]
+fn ablation_variants_need_adaptive_and_must_differ_from_it() {
+    let scratch = scratch();
+    let out = scratch.path().join("r").display().to_string();
+    let (adaptive, ordinary, variant) = (
+        strategy("adaptive.yaw"),
+        strategy("ordinary.yaw"),
+        strategy("ablation/no-correction.yaw"),
+    );
+    for (args, says) in [
+        (
+            vec![ordinary.as_str(), "--ablation", &variant],
+            "no strategy given is named so",
+        ),
+        (
+            vec![adaptive.as_str(), "--ablation", &adaptive],
+            "is the strategy `adaptive` itself",
+        ),
+        (
+            vec![
+                adaptive.as_str(),
+                "--ablation",
+                &variant,
+                "--ablation",
+                &variant,
+            ],
+            "is given twice",
+        ),
+    ] {
+        let mut all = vec!["report", "--out", &out];
+        all.extend(args);
+        let run = yawc(&all);
+        assert_eq!(run.status.code(), Some(1), "{all:?}");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(stderr.contains(says), "{stderr}");
+        assert!(!scratch.path().join("r/report.md").exists());
+    }
+}

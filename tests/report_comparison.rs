@@ -69,7 +69,8 @@ fn comparison_report_has_reductions_ablation_and_sensitivity() {
     // The header: what is held equal, from the IR, and the regime of the main runs.
     assert!(md.contains(
         "compared in the two strategies' IR: the same vehicle model, yaw-moment base gains, Δk \
-         fuzzy systems, allocator solver and bounds."
+         fuzzy systems, allocator solver and bounds; not the same workload weights, residual \
+         priority W_v, ξ."
     ));
     assert!(md.contains("The main runs stay near the linear range"));
     // The design-μ table: ordinary as written (μ 1.0) reproduces the main run's numbers.
@@ -194,7 +195,7 @@ fn held_equal_and_the_stiffness_row_follow_the_strategies() {
     let summary = write_report(&input, &scratch.path().join("r"), &|_| {}).expect("report");
     let md = std::fs::read_to_string(&summary.markdown).expect("report.md");
     assert!(
-        md.contains("the same yaw-moment base gains, Δk fuzzy systems, allocator solver and bounds; not the same vehicle model."),
+        md.contains("the same yaw-moment base gains, Δk fuzzy systems, allocator solver and bounds; not the same vehicle model, workload weights, residual priority W_v, ξ."),
         "{md}"
     );
     assert!(

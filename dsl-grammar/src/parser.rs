@@ -523,13 +523,20 @@ fn multiplication_sign_hint(source: &str, pos: usize, found: &str) -> Option<Str
             }
         })
         .collect();
-    Some(if token.starts_with(|c: char| c.is_ascii_alphabetic()) {
-        format!("write units with `*`: `{respelt}`")
-    } else if respelt == "*" {
-        "multiply with `*`".to_string()
-    } else {
-        format!("multiply with `*`: `{respelt}`")
-    })
+    // A unit only if it reads as one (`N*m*s/rad`, not `m/s)*2` or `vx*(1`); the product
+    // is shown only with its brackets balanced.
+    let balanced = respelt.matches('(').count() == respelt.matches(')').count();
+    Some(
+        if token.starts_with(|c: char| c.is_ascii_alphabetic())
+            && crate::units::parse_unit(&respelt).is_some()
+        {
+            format!("write units with `*`: `{respelt}`")
+        } else if respelt == "*" || !balanced {
+            "multiply with `*`".to_string()
+        } else {
+            format!("multiply with `*`: `{respelt}`")
+        },
+    )
 }
 
 /// A `(` after a space after a function's or a schedule's name (`B1 (mu)`): the call was
@@ -611,7 +618,17 @@ fn decimal_comma_hint(source: &str, pos: usize) -> Option<String> {
         }
         i += 1;
     }
-    if !commas.iter().any(|&c| c <= pos) {
+    // The error is at such a comma (`0,54`), or right after the number that took one as its
+    // separator (`[0,1, 1,0]` fails at the comma after `0,1`); a comma further back is more
+    // likely a separator than a slip (`[1,1],,`, `clamp(x,0,1 rad/s),`).
+    let fraction_end = |c: usize| {
+        c + 1
+            + source[c + 1..line_end]
+                .bytes()
+                .take_while(u8::is_ascii_digit)
+                .count()
+    };
+    if !commas.iter().any(|&c| c == pos || fraction_end(c) == pos) {
         return None;
     }
     let written: Vec<String> = commas

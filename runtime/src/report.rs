@@ -710,7 +710,11 @@ pub fn write_report(
             .chain(&input.ablations)
             .map(|e| e.label.as_str())
             .collect();
-        let sources: Vec<&Path> = input.ablations.iter().map(|e| e.source.as_path()).collect();
+        let sources: Vec<&Path> = adaptive
+            .into_iter()
+            .chain(&input.ablations)
+            .map(|e| e.source.as_path())
+            .collect();
         let table: Vec<Vec<&Metrics>> = (0..ABLATION_SCENARIOS.len())
             .map(|s| {
                 (0..per)
@@ -936,8 +940,9 @@ fn held_equal(ordinary: &Strategy, adaptive: &Strategy) -> String {
 
 /// The parts of `ordinary` and `adaptive` that [`held_equal`] compares, each with whether the
 /// two strategies have the same one: the vehicle model, the yaw-moment base gains, the Δk
-/// systems and the allocator's solver and bounds.
-fn shared_parts(ordinary: &Strategy, adaptive: &Strategy) -> [(&'static str, bool); 4] {
+/// systems, the allocator's solver and bounds, and its weights: the workload weights (and
+/// whether Γ divides by μ), the residual priority W_v and ξ.
+fn shared_parts(ordinary: &Strategy, adaptive: &Strategy) -> [(&'static str, bool); 7] {
     let gains = |s: &Strategy| {
         s.yaw_moment.as_ref().map(|y| {
             let p = &y.pid;
@@ -960,6 +965,14 @@ fn shared_parts(ordinary: &Strategy, adaptive: &Strategy) -> [(&'static str, boo
         ir::Allocation::Optimal(o) => Some((o.solver, o.bounds)),
         ir::Allocation::Equal => None,
     };
+    let optimal = |s: &Strategy| match &s.allocation {
+        ir::Allocation::Optimal(o) => Some(o.clone()),
+        ir::Allocation::Equal => None,
+    };
+    let (o, a) = (optimal(ordinary), optimal(adaptive));
+    let same = |part: &dyn Fn(&ir::OptimalAllocation) -> String| {
+        o.as_ref().map(part) == a.as_ref().map(part)
+    };
     [
         ("vehicle model", ordinary.vehicle == adaptive.vehicle),
         ("yaw-moment base gains", gains(ordinary) == gains(adaptive)),
@@ -968,6 +981,15 @@ fn shared_parts(ordinary: &Strategy, adaptive: &Strategy) -> [(&'static str, boo
             "allocator solver and bounds",
             solver(ordinary) == solver(adaptive),
         ),
+        (
+            "workload weights",
+            same(&|o| format!("{:?} {}", o.weights, o.friction_in_cost)),
+        ),
+        (
+            "residual priority W_v",
+            same(&|o| format!("{:?}", o.demand_weight)),
+        ),
+        ("ξ", same(&|o| format!("{:?}", o.xi))),
     ]
 }
 
@@ -1318,12 +1340,17 @@ pub fn orderings(name: &str, rows: &[(&str, &Metrics)]) -> Vec<Check> {
     checks
 }
 
+/// `sources`: adaptive's, then each variant's.
 fn write_ablation(md: &mut String, labels: &[&str], sources: &[&Path], table: &[Vec<&Metrics>]) {
     let _ = writeln!(md, "## Ablation: each μ adaptation switched off alone\n");
+    let adaptive = sources
+        .first()
+        .map_or(String::new(), |p| p.display().to_string());
     let _ = writeln!(
         md,
-        "Each variant is `adaptive.yaw` with one adaptation removed in its text:\n"
+        "Each variant is `{adaptive}` with one adaptation removed in its text:\n"
     );
+    let sources = sources.get(1..).unwrap_or_default();
     for (label, source) in labels.iter().skip(1).zip(sources) {
         let _ = writeln!(md, "- **{label}**: `{}`", source.display());
     }
@@ -1624,8 +1651,12 @@ fn write_drivers(md: &mut String, labels: &[&str], drivers: &[(PreviewAxis, Vec<
          body and the driver counter-steers. The rows below run the same strategies with a \
          driver looking along the velocity vector instead (`velocity`, also `yawc sim --driver \
          velocity`), which does not see the body rotate and keeps steering towards the path in a \
-         slide. Cells: μ-limited yaw-rate and sideslip RMS error, max |β| and completion; the \
-         last column counts the report's expected orderings under each driver.\n"
+         slide. Cells: μ-limited yaw-rate and sideslip RMS error, max |β| and completion; {}.\n",
+        if labels.contains(&"ordinary") && labels.contains(&"adaptive") {
+            "the last column counts the report's expected orderings under each driver"
+        } else {
+            "the last column is empty: the expected orderings compare `ordinary` with `adaptive`"
+        }
     );
     write_scenario_table_head(md, &["driver", "strategy"]);
     for (axis, metrics) in drivers {
@@ -1818,14 +1849,32 @@ fn write_explanations(md: &mut String, checks: &[Check], evidence: &Evidence<'_,
                 if yaw_rate_limit_never_bound(o.peak_demand)
                     && yaw_rate_limit_never_bound(a.peak_demand)
                 {
-                    let cause = if differences.is_empty() {
-                        "the difference is the correction K".to_string()
-                    } else {
-                        format!(
+                    // What K accounts for: measured with it fixed at 1 where that variant ran,
+                    // else read from what else the two strategies' IR differ in.
+                    let others = differences.join(", ");
+                    let cause = match (variant("no_correction"), differences.is_empty()) {
+                        (Some(v), _) if (error(&v) - eo).abs() <= 0.01 * eo => format!(
+                            "the correction K accounts for the difference: with K fixed at 1 \
+                             (`no_correction`, adaptive otherwise as written) the error is \
+                             {:.5}, ordinary's {eo:.5}",
+                            error(&v)
+                        ),
+                        (Some(v), true) => format!(
+                            "with K fixed at 1 (`no_correction`) the error is {:.5}, ordinary's \
+                             {eo:.5}",
+                            error(&v)
+                        ),
+                        (Some(v), false) => format!(
+                            "with K fixed at 1 (`no_correction`) the error is {:.5}, ordinary's \
+                             {eo:.5}, so K is not the whole difference: the two differ in their \
+                             {others} too",
+                            error(&v)
+                        ),
+                        (None, true) => "the difference is the correction K".to_string(),
+                        (None, false) => format!(
                             "the correction K is not the only difference: the two differ in \
-                             their {} too (see above)",
-                            differences.join(", ")
-                        )
+                             their {others} too (see above)"
+                        ),
                     };
                     let _ = write!(
                         md,
@@ -1860,7 +1909,10 @@ fn write_explanations(md: &mut String, checks: &[Check], evidence: &Evidence<'_,
                 } else {
                     let _ = write!(md, "Adaptive's K stayed at 1 over the graded course.");
                 }
-                if let Some(v) = variant("no_correction") {
+                // Said in the cause above where the limits never bound.
+                let limits_bound = !(yaw_rate_limit_never_bound(o.peak_demand)
+                    && yaw_rate_limit_never_bound(a.peak_demand));
+                if let Some(v) = variant("no_correction").filter(|_| limits_bound) {
                     let _ = write!(
                         md,
                         " With K fixed at 1 (`no_correction`) the error is {:.5}.",

@@ -110,7 +110,7 @@ pub fn run(args: Args) -> ExitCode {
             .collect()
     };
     let mut strategies = load_all(&files);
-    let ablations = load_all(&ablation_files);
+    let mut ablations = load_all(&ablation_files);
     // A strategy given twice gets a row of its own, as in `yawc sim`.
     for k in 1..strategies.len() {
         let label = super::unique_name(&strategies[k].label, |name| {
@@ -120,6 +120,40 @@ pub fn run(args: Args) -> ExitCode {
     }
     if failed {
         return ExitCode::from(1);
+    }
+    // The ablation compares each variant with the strategy named `adaptive`: one must be
+    // given, and a variant must not be it, nor be given twice.
+    if !args.ablation.is_empty() {
+        let Some(adaptive) = strategies.iter().find(|e| e.label == "adaptive") else {
+            super::say!(
+                "error: --ablation compares variants with the strategy named `adaptive`, and no \
+                 strategy given is named so"
+            );
+            return ExitCode::from(1);
+        };
+        for (k, variant) in ablations.iter().enumerate() {
+            let shown = variant.source.display();
+            if variant.strategy == adaptive.strategy {
+                super::say!(
+                    "error: --ablation {shown} is the strategy `adaptive` itself, not a variant \
+                     of it"
+                );
+                return ExitCode::from(1);
+            }
+            if ablations[..k]
+                .iter()
+                .any(|e| e.strategy == variant.strategy)
+            {
+                super::say!("error: --ablation {shown} is given twice");
+                return ExitCode::from(1);
+            }
+        }
+        for k in 0..ablations.len() {
+            let label = super::unique_name(&ablations[k].label, |name| {
+                name == "adaptive" || ablations[..k].iter().any(|e| e.label == name)
+            });
+            ablations[k].label = label;
+        }
     }
     let input = ReportInput {
         strategies,
