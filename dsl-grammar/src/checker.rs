@@ -7,7 +7,7 @@
 use std::collections::{HashMap, HashSet};
 
 use crate::ast::{self, ExprKind, Span};
-use crate::diagnostics::{did_you_mean, did_you_mean_or_list, Diagnostic};
+use crate::diagnostics::{did_you_mean, did_you_mean_or_list, nearest, Diagnostic};
 use crate::ir::{self, Expr, Func, Signal, WheelSignal};
 use crate::units::{parse_unit, unit_text, Dim};
 
@@ -557,9 +557,16 @@ impl<'a> Checker<'a> {
     /// The dimension of the constant `x`, with no diagnostic (those of `x` are its setting's
     /// own, reported where it is read).
     fn probe_dim(&mut self, x: &'a ast::Expr) -> Dim {
-        let before = self.errors.len();
+        let (before, budget) = (self.errors.len(), self.budget);
+        let (stopped, depth_reported) = (self.stopped, self.depth_reported);
+        let cycles = self.reported_cycles.clone();
         let (_, d) = self.expr(x, Stage::Const);
+        // As if not lowered: a cycle, the budget or the depth limit it met, and their
+        // reports, are met again where `x` is read.
         self.errors.truncate(before);
+        self.budget = budget;
+        (self.stopped, self.depth_reported) = (stopped, depth_reported);
+        self.reported_cycles = cycles;
         d
     }
 
@@ -3063,11 +3070,8 @@ impl<'a> Checker<'a> {
             // One letter is one edit from every other: no guess for those.
             .filter(|id| id.name.chars().count() > 1)
             .filter_map(|id| {
-                let nearest = declared
-                    .iter()
-                    .find(|t| did_you_mean(&id.name, [**t]).is_some())?;
-                did_you_mean(&id.name, declared.iter().copied())
-                    .map(|_| format!("`{}` may be `{nearest}`", id.name))
+                nearest(&id.name, declared.iter().copied())
+                    .map(|t| format!("`{}` may be `{t}`", id.name))
             })
             .collect();
         let near = if near.is_empty() {

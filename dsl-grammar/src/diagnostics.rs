@@ -371,11 +371,18 @@ fn render_one(out: &mut String, d: &Diagnostic, file: &str, source: &str, index:
 }
 
 /// The closest candidate to `name` by edit distance, if it is close enough to be a typo
-/// (at most a third of the longer name's characters, at least one).
+/// (at most a third of the longer name's characters, at least one), as a hint.
 pub fn did_you_mean<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<String> {
+    nearest(name, candidates).map(|c| format!("did you mean `{c}`?"))
+}
+
+/// The closest candidate to `name` by edit distance, if it is close enough to be a typo and
+/// no other candidate is as close: `NM` is one edit from `NB`, `NS` and `PM`, and a guess
+/// between them would mislead, so then there is none.
+pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let mut best: Option<(usize, &str)> = None;
     let mut tied = false;
     for c in candidates {
@@ -393,10 +400,7 @@ pub fn did_you_mean<'a>(
             }
         }
     }
-    // Two candidates as near as each other (`NM` is one edit from `NB`, `NS` and `PM`): a
-    // guess between them would mislead, so the caller lists the names instead.
-    best.filter(|_| !tied)
-        .map(|(_, c)| format!("did you mean `{c}`?"))
+    best.filter(|_| !tied).map(|(_, c)| c)
 }
 
 /// [`did_you_mean`], or where no one candidate is near enough, `the {what} are a, b, c` (in
